@@ -65,8 +65,8 @@ fn model(name: &str, shock_slope: f64, gas: bool) -> Result<MaterialModel, Strin
         shock_slope,
         // Gas: no tension. Solid: no tensile cut-off until a failure model sets one.
         p_min: if gas { 0.0 } else { -1e30 },
-        // The fill gas does not limit the step (as in a run).
-        limits_dt: !gas,
+        // The fill gas, as in a run.
+        background: gas,
     })
 }
 

@@ -42,6 +42,9 @@ pub struct RunSummary {
     pub dt_limit_shares: [f64; 4],
     /// Mass that left through the boundary, kg per material (per radian in r–z).
     pub mass_out: Vec<f64>,
+    /// Energy the background fill's temperature floor added less what its speed caps removed,
+    /// as a fraction of the initial total energy (decision note 0010).
+    pub fill_energy_fraction: f64,
 }
 
 /// Runs a deck. `out` overrides the deck's output directory.
@@ -129,7 +132,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             eos,
             shock_slope: m.shock_slope.unwrap_or_else(|| m.eos.shock_slope()),
             p_min: if m.background { 0.0 } else { f64::NEG_INFINITY },
-            limits_dt: !m.background,
+            background: m.background,
         });
     }
     let index_of = |name: &str| -> Result<usize, CommandError> {
@@ -190,6 +193,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         sweep: SweepParams {
             closure: h.closure,
             passive_fraction: h.passive_fraction,
+            fill_speed_cap: h.fill_speed_cap.unwrap_or(f64::INFINITY),
         },
         ..HydroConfig::default()
     };
@@ -312,6 +316,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         energy_error,
         dt_limit_shares: shares,
         mass_out: lvl.budget.mass.clone(),
+        fill_energy_fraction: lvl.budget.fill_energy / t0.energy().abs().max(1e-300),
     };
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;

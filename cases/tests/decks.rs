@@ -69,3 +69,35 @@ fn two_dimensional_decks_run_small() {
         &["mesh.cells=[32, 32]", "run.end_time=2 ms"],
     );
 }
+
+/// The README's impact at 5 cells per projectile radius (half the deck's resolution) to the
+/// deck's 20 µs: the run must stay physical (a NaN, negative density or tangled cell stops it
+/// with an error), close mass to round-off with what left through the outflow sides, not be
+/// throttled (the CFL estimate 0.45 Δx/(|u| + c) with |u| + c ≈ 11 km/s and Δx = 0.635 mm gives
+/// about 26 ns, i.e. some 800 cycles; a run whose step collapses takes tens of thousands), and
+/// the fill's floor and caps must stay negligible in the energy budget.
+#[test]
+fn impact_runs_at_five_cells_per_radius() {
+    let s = run(
+        "impact-al-rz.toml",
+        &["mesh.cells=[48, 64]", "mesh.block=[16, 16]"],
+    );
+    assert!((s.time - 2e-5).abs() < 1e-12, "reached {:e} s", s.time);
+    assert!(
+        s.cycles < 2000,
+        "{} cycles: the time step collapsed",
+        s.cycles
+    );
+    assert!(
+        s.dt_limit_shares[0] > 0.5,
+        "CFL set only {:.1} % of the steps",
+        100.0 * s.dt_limit_shares[0]
+    );
+    // The fill gas leaves through the outflow sides; the solids stay inside at 20 µs.
+    assert!(s.mass_out[2] > 0.0, "fill mass out {:e}", s.mass_out[2]);
+    assert!(
+        s.fill_energy_fraction.abs() < 1e-6,
+        "fill floor and caps changed {:e} of the energy",
+        s.fill_energy_fraction
+    );
+}

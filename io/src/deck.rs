@@ -660,8 +660,21 @@ fn resolve(ctx: &Context<'_>, input: DeckInput) -> Result<Deck, DeckError> {
         ));
     }
     let boundaries = sections::boundaries(ctx, input.boundaries, mesh.as_ref(), &materials)?;
-    let hydro = sections::hydro(ctx, input.hydro)?;
+    let mut hydro = sections::hydro(ctx, input.hydro)?;
     let regions = sections::regions(ctx, input.regions, mesh.as_ref(), &materials)?;
+    if hydro.fill_speed_cap.is_none() {
+        // Default cap: the largest initial speed of any region (decision note 0010).
+        let fastest = regions
+            .iter()
+            .map(|r| {
+                let v2: f64 = r.velocity.iter().map(|v| v * v).sum();
+                v2.sqrt().max(r.radial_velocity.unwrap_or(0.0).abs())
+            })
+            .fold(0.0f64, f64::max);
+        if fastest > 0.0 {
+            hydro.fill_speed_cap = Some(fastest);
+        }
+    }
     let output = sections::output(ctx, input.output, &run)?;
 
     Ok(Deck {

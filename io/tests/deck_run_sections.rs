@@ -170,7 +170,8 @@ fn rz_impact_deck_parses_to_si() {
         assert_eq!(*side, BoundarySide::Outflow);
     }
 
-    // [hydro] absent: the solver's defaults.
+    // [hydro] absent: the solver's defaults; the fill's speed cap defaults to the fastest
+    // region's initial speed (the 5 km/s projectile).
     assert_eq!(
         d.hydro,
         HydroSpec {
@@ -180,6 +181,7 @@ fn rz_impact_deck_parses_to_si() {
             dt_growth: 1.1,
             dt_start_fraction: 0.1,
             passive_fraction: 1e-6,
+            fill_speed_cap: Some(5000.0),
         }
     );
 
@@ -1010,12 +1012,14 @@ fn hydro_output_and_material_errors() {
     let hydro = |line: &str| section("[hydro]\n", line);
     let output = |line: &str| section("[output]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 10] = [
+    let cases: [(String, K, u32, &str, &str); 12] = [
         (hydro("cfl = 1.0\n"), K::Unphysical, 7, "hydro.cfl", "expected a Courant number in (0, 1), got 1"),
         (hydro("max_volume_change = 1.5\n"), K::Unphysical, 21, "hydro.max_volume_change", "in (0, 1), got 1.5"),
         (hydro("dt_growth = 0.9\n"), K::Unphysical, 13, "hydro.dt_growth", "growth factor ≥ 1, got 0.9"),
         (hydro("dt_start_fraction = 0\n"), K::Unphysical, 21, "hydro.dt_start_fraction", "in (0, 1], got 0"),
         (hydro("passive_fraction = 0.1\n"), K::Unphysical, 20, "hydro.passive_fraction", "in [0, 0.01], got 0.1"),
+        (hydro("fill_speed_cap = \"-5 km/s\"\n"), K::Unphysical, 18, "hydro.fill_speed_cap", "expected a speed > 0, got -5000"),
+        (hydro("fill_speed_cap = \"5 km\"\n"), K::WrongUnit, 18, "hydro.fill_speed_cap", "a velocity is expected"),
         (hydro("closure = \"equal_stress\"\n"), K::UnknownVariant, 11, "hydro.closure", "unknown value `equal_stress`, expected one of `equal_strain`, `compressibility`, `pressure_equilibrium`"),
         (hydro("cfl = \"0.4 s\"\n"), K::WrongUnit, 7, "hydro.cfl", "a dimensionless number is expected"),
         (output("history_interval = \"-1 us\"\n"), K::Unphysical, 20, "output.history_interval", "expected an interval > 0, got -0.000001 s (from \"-1 us\")"),

@@ -164,6 +164,8 @@ pub(crate) struct HydroInput {
     pub(crate) dt_start_fraction: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
     pub(crate) passive_fraction: Option<f64>,
+    #[serde(default, deserialize_with = "units::opt::velocity::deserialize")]
+    pub(crate) fill_speed_cap: Option<f64>,
 }
 
 /// One `[[regions]]` entry as written.

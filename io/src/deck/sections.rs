@@ -225,6 +225,10 @@ pub struct HydroSpec {
     /// Volume fraction below which a material is passive in a cell (dimensionless), in
     /// [0, 0.01]; default 1e-6.
     pub passive_fraction: f64,
+    /// Largest sound and flow speed of the background fill, m/s (> 0). When the deck does not
+    /// set it, the largest initial speed of any region; `None` (no cap) when nothing moves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fill_speed_cap: Option<f64>,
 }
 
 impl Default for HydroSpec {
@@ -237,6 +241,7 @@ impl Default for HydroSpec {
             dt_growth: c.dt_growth,
             dt_start_fraction: c.dt_start_fraction,
             passive_fraction: c.sweep.passive_fraction,
+            fill_speed_cap: None,
         }
     }
 }
@@ -740,9 +745,11 @@ pub(super) fn hydro(ctx: &Context<'_>, h: HydroInput) -> Result<HydroSpec, DeckE
         dt_growth: h.dt_growth.unwrap_or(d.dt_growth),
         dt_start_fraction: h.dt_start_fraction.unwrap_or(d.dt_start_fraction),
         passive_fraction: h.passive_fraction.unwrap_or(d.passive_fraction),
+        fill_speed_cap: h.fill_speed_cap,
     };
     let open = |v: f64| v > 0.0 && v < 1.0;
-    let checks: [(&str, bool, &str, f64); 5] = [
+    let cap = spec.fill_speed_cap.unwrap_or(1.0);
+    let checks: [(&str, bool, &str, f64); 6] = [
         (
             "cfl",
             open(spec.cfl),
@@ -772,6 +779,12 @@ pub(super) fn hydro(ctx: &Context<'_>, h: HydroInput) -> Result<HydroSpec, DeckE
             (0.0..=0.01).contains(&spec.passive_fraction),
             "a volume fraction in [0, 0.01]",
             spec.passive_fraction,
+        ),
+        (
+            "fill_speed_cap",
+            cap > 0.0 && cap.is_finite(),
+            "a speed > 0",
+            cap,
         ),
     ];
     let base = KeyPath::root().key("hydro");

@@ -88,6 +88,12 @@ pub struct BoundaryBudget {
     pub work: f64,
     /// Momentum out per axis (advected plus face-pressure impulse), kg m/s.
     pub momentum: Vec<f64>,
+    /// Energy added inside the domain to the background fill by its temperature floor, less
+    /// what its speed caps removed, J. Not a boundary flux, but like one it is what the
+    /// interior totals alone do not account for.
+    pub fill_energy: f64,
+    /// Momentum added inside the domain by the fill's flow-speed cap, per axis, kg m/s.
+    pub fill_momentum: Vec<f64>,
 }
 
 impl BoundaryBudget {
@@ -99,6 +105,8 @@ impl BoundaryBudget {
             kinetic: 0.0,
             work: 0.0,
             momentum: vec![0.0; dims],
+            fill_energy: 0.0,
+            fill_momentum: vec![0.0; dims],
         }
     }
 

@@ -26,9 +26,11 @@ pub struct MaterialModel {
     pub shock_slope: f64,
     /// Pressure floor, Pa.
     pub p_min: f64,
-    /// Whether the material's sound speed limits the time step. The background gas does not:
-    /// shock-heated wisps of it would otherwise throttle the whole run.
-    pub limits_dt: bool,
+    /// Whether the material is the background fill (the gas that stands for vacuum). Its sound
+    /// speed does not limit the time step (shock-heated wisps of it would otherwise throttle
+    /// the whole run), and in a cell shared with other materials it does only its own p dV
+    /// work: the cell's dissipation goes to the other materials (see the sweep).
+    pub background: bool,
 }
 
 /// Time-step and scheme settings.
@@ -570,7 +572,7 @@ impl<const D: usize> Level<D> {
             }
         }
         let e0 = initial.energy();
-        let de = (now.energy() + b.energy() - e0).abs() / e0.abs().max(1e-300);
+        let de = (now.energy() + b.energy() - b.fill_energy - e0).abs() / e0.abs().max(1e-300);
         (dm, de)
     }
 
@@ -580,6 +582,7 @@ impl<const D: usize> Level<D> {
         let geom = &self.geom;
         let mats = &self.materials;
         let dx = geom.cell_size(0);
+        let passive = self.config.sweep.passive_fraction;
         let rates: Vec<f64> = self
             .blocks
             .par_iter()
@@ -591,11 +594,14 @@ impl<const D: usize> Level<D> {
                     let mut mass = 0.0;
                     let mut mc2 = 0.0;
                     let mut mlim = 0.0;
+                    let vcell: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
                     for (m, mat) in mats.iter().enumerate().take(nm) {
                         let k = m * n + i;
                         let (vm, mm) = (b.vol[k], b.mass[k]);
                         mass += mm;
-                        if mat.limits_dt && mm > 0.0 && vm > 0.0 {
+                        // As in the sweep: slivers below the passive fraction carry no
+                        // pressure, so their (ill-conditioned) sound speed does not count.
+                        if !mat.background && mm > 0.0 && vm > passive * vcell {
                             let pt = mat.eos.evaluate(mm / vm, b.ie[k] / mm);
                             mc2 += mm * pt.c2.max(0.0);
                             mlim += mm;
@@ -745,6 +751,10 @@ impl<const D: usize> Level<D> {
         }
         g.kinetic += half(bud_a.kinetic, bud_b.kinetic);
         g.work += half(bud_a.work, bud_b.work);
+        g.fill_energy += half(bud_a.fill_energy, bud_b.fill_energy);
+        for d in 0..D {
+            g.fill_momentum[d] += half(bud_a.fill_momentum[d], bud_b.fill_momentum[d]);
+        }
         for d in 0..D {
             g.momentum[d] += half(bud_a.momentum[d], bud_b.momentum[d]);
         }
@@ -770,11 +780,18 @@ impl<const D: usize> Level<D> {
                 eos: m.eos.as_ref(),
                 shock_slope: m.shock_slope,
                 p_min: m.p_min,
+                background: m.background,
+                // The fill is kept at least at its initial temperature (decision note 0010).
+                e_floor: if m.background {
+                    m.eos.reference_energy()
+                } else {
+                    f64::NEG_INFINITY
+                },
             })
             .collect();
         let params = self.config.sweep;
         let (cycle, time) = (self.cycle, self.time);
-        type BlockResult = Result<(f64, Vec<(bool, FaceFlux)>), StepError>;
+        type BlockResult = Result<(f64, FillTally, Vec<(bool, FaceFlux)>), StepError>;
         let results: Vec<BlockResult> = self
             .blocks
             .par_iter_mut()
@@ -794,6 +811,7 @@ impl<const D: usize> Level<D> {
                     pc.resize(n_along);
                     let ncell = b.ncell();
                     let mut max_dv = 0.0f64;
+                    let mut fill = FillTally::new(D);
                     let mut fluxes = Vec::new();
                     let lo_bnd = b.interior.lo().0[d] == domain.lo().0[d];
                     let hi_bnd = b.interior.hi().0[d] == domain.hi().0[d];
@@ -877,6 +895,17 @@ impl<const D: usize> Level<D> {
                             }
                         })?;
                         max_dv = max_dv.max(st.max_volume_change);
+                        fill.energy += st.floor_energy - st.cap_energy;
+                        let mut t = 0;
+                        for e in 0..D {
+                            let j = if e == d {
+                                0
+                            } else {
+                                t += 1;
+                                t
+                            };
+                            fill.momentum[e] -= st.cap_momentum[j];
+                        }
                         if lo_bnd {
                             fluxes.push((false, pc.face_flux(NG, dt)));
                         }
@@ -906,19 +935,40 @@ impl<const D: usize> Level<D> {
                             }
                         }
                     }
-                    Ok((max_dv, fluxes))
+                    Ok((max_dv, fill, fluxes))
                 },
             )
             .collect();
         let mut max_dv = 0.0f64;
         for r in results {
-            let (dv, fluxes) = r?;
+            let (dv, fill, fluxes) = r?;
             max_dv = max_dv.max(dv);
+            budget.fill_energy += fill.energy;
+            for (a, b) in budget.fill_momentum.iter_mut().zip(&fill.momentum) {
+                *a += b;
+            }
             for (hi, f) in fluxes {
                 budget.add_face(d, hi, &f);
             }
         }
         Ok(max_dv)
+    }
+}
+
+/// What the background fill's floor and caps changed in one block's sweep.
+struct FillTally {
+    /// Energy added, J.
+    energy: f64,
+    /// Momentum added per axis, kg m/s.
+    momentum: Vec<f64>,
+}
+
+impl FillTally {
+    fn new(dims: usize) -> Self {
+        Self {
+            energy: 0.0,
+            momentum: vec![0.0; dims],
+        }
     }
 }
 

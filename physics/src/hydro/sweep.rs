@@ -41,6 +41,13 @@ pub struct SweepMaterial<'a> {
     pub shock_slope: f64,
     /// Pressure floor, Pa (0 for gases; −∞ for solids until a tensile-failure model sets one).
     pub p_min: f64,
+    /// The background fill: in a cell it shares with other materials it receives no share of
+    /// the cell's dissipation (see [`deposit_by_mass`]).
+    pub background: bool,
+    /// Lowest specific internal energy the material is kept at, J/kg (−∞: none). The
+    /// background fill is kept at or above its initial temperature; the energy this adds is
+    /// counted in [`SweepStats::floor_energy`].
+    pub e_floor: f64,
 }
 
 /// Tunable numbers of the sweep.
@@ -52,6 +59,10 @@ pub struct SweepParams {
     /// and carries mass and energy but contributes no pressure (avoids EOS calls on
     /// ill-conditioned slivers; nothing is deleted, so mass is conserved exactly).
     pub passive_fraction: f64,
+    /// Largest speed of the background fill, m/s (∞: none): its sound speed is capped there in
+    /// every cell, and the flow speed of cells that hold nothing but fill (see
+    /// [`SweepStats::cap_energy`] and decision note 0010).
+    pub fill_speed_cap: f64,
 }
 
 impl Default for SweepParams {
@@ -59,6 +70,7 @@ impl Default for SweepParams {
         Self {
             closure: Closure::Compressibility,
             passive_fraction: 1.0e-6,
+            fill_speed_cap: f64::INFINITY,
         }
     }
 }
@@ -112,6 +124,8 @@ struct Scratch {
     p: Vec<f64>,
     c: Vec<f64>,
     s: Vec<f64>,
+    // Pressure floor of each cell: the highest floor among its active materials, Pa.
+    floor: Vec<f64>,
     du: Vec<f64>,
     dp: Vec<f64>,
     ustar: Vec<f64>,
@@ -121,6 +135,7 @@ struct Scratch {
     pm: Vec<f64>,
     stiff: Vec<f64>,
     dpde: Vec<f64>,
+    dpdr: Vec<f64>,
     active: Vec<bool>,
     rho_m: Vec<f64>,
     e_m: Vec<f64>,
@@ -171,6 +186,14 @@ pub struct FaceFlux {
 pub struct SweepStats {
     /// Largest |ΔV/V| of a Lagrangian cell.
     pub max_volume_change: f64,
+    /// Energy added to interior cells by the materials' energy floors, J (per radian in r–z).
+    pub floor_energy: f64,
+    /// Energy removed from interior cells by the fill's speed caps, J.
+    pub cap_energy: f64,
+    /// Momentum removed from interior cells by the fill's flow-speed cap and its velocity
+    /// bound in the Lagrangian step, kg m/s, in the pencil's frame: along the sweep, then the
+    /// transverse components in order.
+    pub cap_momentum: [f64; 3],
 }
 
 /// A sweep that cannot continue: the state went non-physical.
@@ -227,6 +250,7 @@ impl Pencil {
             &mut s.p,
             &mut s.c,
             &mut s.s,
+            &mut s.floor,
             &mut s.du,
             &mut s.dp,
             &mut s.vol_l,
@@ -248,6 +272,7 @@ impl Pencil {
             &mut s.pm,
             &mut s.stiff,
             &mut s.dpde,
+            &mut s.dpdr,
             &mut s.rho_m,
             &mut s.e_m,
             &mut s.drho,
@@ -368,8 +393,16 @@ fn van_leer(a: f64, b: f64) -> f64 {
 
 /// Evaluates the EOS of every material in every cell of the pencil and the cell mixture
 /// state; fills `scratch.{rho,u,p,c,s,pm,stiff,dpde,active}`.
-fn primitives(pc: &mut Pencil, mats: &[SweepMaterial], params: &SweepParams) {
+fn primitives(
+    pc: &mut Pencil,
+    mats: &[SweepMaterial],
+    params: &SweepParams,
+    stats: &mut SweepStats,
+) {
     let (n, nm) = (pc.n, pc.nmat);
+    if params.fill_speed_cap.is_finite() {
+        fill_caps(pc, mats, params, stats);
+    }
     for i in 0..n {
         pc.scratch.rho[i] = 0.0;
     }
@@ -402,18 +435,29 @@ fn primitives(pc: &mut Pencil, mats: &[SweepMaterial], params: &SweepParams) {
             pc.scratch.pm[k] = pt.p.max(mat.p_min);
             pc.scratch.stiff[k] = (pc.scratch.rho_m[k] * pt.c2).max(1e-300);
             pc.scratch.dpde[k] = pt.dp_de;
+            pc.scratch.dpdr[k] = pt.dp_drho;
         }
     }
     for i in 0..n {
         let v = pc.cell_volume(i);
         let (mut mass, mut vact, mut pv, mut mc2, mut ms, mut mact) =
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        // A cell that holds a material which cannot take tension (a gas) cannot pull: the
+        // materials sharing it are held at that floor too. A solid sliver stretched in a
+        // cell with the fill otherwise reports tensions of 10¹¹ Pa and more.
+        let mut floor = f64::NEG_INFINITY;
+        for (m, mat) in mats.iter().enumerate().take(nm) {
+            if pc.scratch.active[m * n + i] {
+                floor = floor.max(mat.p_min);
+            }
+        }
         for (m, mat) in mats.iter().enumerate().take(nm) {
             let k = m * n + i;
             mass += pc.mass[k];
             if pc.scratch.active[k] {
                 let vm = pc.vol[k];
                 vact += vm;
+                pc.scratch.pm[k] = pc.scratch.pm[k].max(floor);
                 pv += vm * pc.scratch.pm[k];
                 let c2 = pc.scratch.stiff[k] / pc.scratch.rho_m[k];
                 mc2 += pc.mass[k] * c2;
@@ -427,6 +471,161 @@ fn primitives(pc: &mut Pencil, mats: &[SweepMaterial], params: &SweepParams) {
         s.p[i] = if vact > 0.0 { pv / vact } else { 0.0 };
         s.c[i] = if mact > 0.0 { (mc2 / mact).sqrt() } else { 0.0 };
         s.s[i] = if mact > 0.0 { ms / mact } else { 1.0 };
+        s.floor[i] = floor;
+    }
+}
+
+/// Adds `amount` (J) to the internal energies of cell `i` in proportion to mass: among the
+/// materials other than the background fill that hold more than the passive fraction of the
+/// cell, when there are any, otherwise among all. The amount is the cell's dissipation (shock
+/// heating, the remap's kinetic-energy discrepancy) plus the difference between the work of
+/// the face pressures and the materials' own p dV work. Where a solid at tens of GPa shares a
+/// cell with the fill gas that difference is of the order of the solid's specific energy; an
+/// equal share per kilogram would drive the gas, whose own energy is orders of magnitude
+/// smaller, to negative energy, which is what a trace of gas must not do. The host material
+/// takes it instead, which keeps total energy exact.
+fn deposit_by_mass(
+    pc: &mut Pencil,
+    mats: &[SweepMaterial],
+    params: &SweepParams,
+    i: usize,
+    amount: f64,
+) {
+    let n = pc.n;
+    let v = pc.cell_volume(i);
+    let host = |m: usize| {
+        let k = m * n + i;
+        !mats[m].background && pc.vol[k] > params.passive_fraction * v && pc.mass[k] > 0.0
+    };
+    let host_mass: f64 = (0..pc.nmat)
+        .filter(|&m| host(m))
+        .map(|m| pc.mass[m * n + i])
+        .sum();
+    if host_mass > 0.0 {
+        for m in 0..pc.nmat {
+            if host(m) {
+                let k = m * n + i;
+                pc.ie[k] += amount * pc.mass[k] / host_mass;
+            }
+        }
+        return;
+    }
+    let mass: f64 = (0..pc.nmat).map(|m| pc.mass[m * n + i]).sum();
+    if mass > 0.0 {
+        for m in 0..pc.nmat {
+            let k = m * n + i;
+            pc.ie[k] += amount * pc.mass[k] / mass;
+        }
+    }
+}
+
+/// The background fill's speed caps, applied to the pencil's state at the start of the sweep
+/// (ghosts included, so a ghost sees exactly what its owning block's pencil does): its sound
+/// speed is held at or below the cap by scaling its specific energy down (c² ∝ e at fixed ρ
+/// for an ideal gas), and in a cell whose only active material is the fill the flow speed is
+/// held at or below the cap by scaling the momentum. What is removed from interior cells is
+/// counted in `stats`. Shock-heated, fast wisps of the fill would otherwise set the time step
+/// of the whole run, or move so far in one step that their cells tangle.
+fn fill_caps(
+    pc: &mut Pencil,
+    mats: &[SweepMaterial],
+    params: &SweepParams,
+    stats: &mut SweepStats,
+) {
+    let (n, nt) = (pc.n, pc.ntrans);
+    let cap2 = params.fill_speed_cap * params.fill_speed_cap;
+    for i in 0..n {
+        let v = pc.cell_volume(i);
+        let interior = i >= NG && i < n - NG;
+        let mut host = false;
+        let mut mass = 0.0;
+        for (m, mat) in mats.iter().enumerate() {
+            let k = m * n + i;
+            let (vm, mm) = (pc.vol[k], pc.mass[k]);
+            mass += mm;
+            let active = vm > params.passive_fraction * v && mm > 0.0;
+            if !mat.background {
+                host |= active;
+                continue;
+            }
+            if !active {
+                continue;
+            }
+            let e = pc.ie[k] / mm;
+            let c2 = mat.eos.evaluate(mm / vm, e).c2;
+            if c2 > cap2 && e > 0.0 {
+                let scaled = pc.ie[k] * cap2 / c2;
+                if interior {
+                    stats.cap_energy += pc.ie[k] - scaled;
+                }
+                pc.ie[k] = scaled;
+            }
+        }
+        if host || mass <= 0.0 {
+            continue;
+        }
+        let mut p2 = pc.mom_n[i] * pc.mom_n[i];
+        for t in 0..nt {
+            p2 += pc.mom_t[t * n + i] * pc.mom_t[t * n + i];
+        }
+        let u2 = p2 / (mass * mass);
+        if u2 > cap2 {
+            let f = (cap2 / u2).sqrt();
+            if interior {
+                stats.cap_energy += 0.5 * p2 / mass * (1.0 - f * f);
+                stats.cap_momentum[0] += pc.mom_n[i] * (1.0 - f);
+                for t in 0..nt {
+                    stats.cap_momentum[1 + t] += pc.mom_t[t * n + i] * (1.0 - f);
+                }
+            }
+            pc.mom_n[i] *= f;
+            for t in 0..nt {
+                pc.mom_t[t * n + i] *= f;
+            }
+        }
+    }
+}
+
+/// Raises each material of cell `i` with mass to its energy floor; returns the energy added, J.
+fn apply_floors(pc: &mut Pencil, mats: &[SweepMaterial], i: usize) -> f64 {
+    let n = pc.n;
+    let mut added = 0.0;
+    for (m, mat) in mats.iter().enumerate() {
+        let k = m * n + i;
+        let floor = pc.mass[k] * mat.e_floor;
+        if pc.mass[k] > 0.0 && pc.ie[k] < floor {
+            added += floor - pc.ie[k];
+            pc.ie[k] = floor;
+        }
+    }
+    added
+}
+
+/// Work done on a material of volume `v` (m³) and mass `m` (kg) whose volume changes by `dv`
+/// at pressure `p` with (∂p/∂ρ)_e `dpdr` and (∂p/∂e)_ρ `dpde`: W = −½(p + p')ΔV with the end
+/// pressure p' linearised in the density and energy changes and solved for, J. In a mixed cell
+/// the closure can give a trace material a volume change that is a large multiple of its own
+/// volume (a gas film next to an expanding solid); the explicit −p ΔV then overshoots the
+/// adiabat and drives the energy negative, where this form stays positive (for an ideal gas
+/// e'/e > 0 for any expansion, and for compressions to the closure's 5 % floor). Where the
+/// linearisation is unusable (the denominator not well positive) it falls back to −p ΔV.
+#[inline]
+fn material_work(v: f64, m: f64, dv: f64, p: f64, dpdr: f64, dpde: f64) -> f64 {
+    let explicit = -p * dv;
+    let v1 = v + dv;
+    if !(v > 0.0 && m > 0.0 && v1 > 0.0) {
+        return explicit;
+    }
+    let drho = m / v1 - m / v;
+    let denom = 1.0 + 0.5 * dpde * dv / m;
+    if !(denom > 0.25 && denom.is_finite()) {
+        return explicit;
+    }
+    let w = -dv * (p + 0.5 * dpdr * drho) / denom;
+    if w.is_finite() {
+        w
+    } else {
+        explicit
     }
 }
 
@@ -449,7 +648,8 @@ pub fn sweep(
 ) -> Result<SweepStats, SweepError> {
     let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
     debug_assert!(n > 2 * NG && mats.len() == nm);
-    primitives(pc, mats, params);
+    let mut stats = SweepStats::default();
+    primitives(pc, mats, params, &mut stats);
 
     // --- Reconstruction and Hancock predictor (cells 1..n-1). ---
     for i in 0..n {
@@ -495,12 +695,18 @@ pub fn sweep(
             }
         };
         let (us, ps) = two_shock(&state(l, 1.0), &state(r, -1.0));
+        let floor = s.floor[l].max(s.floor[r]);
         pc.scratch.ustar[k] = us;
-        pc.scratch.pstar[k] = ps;
+        // A face next to a material that cannot take tension (a gas: floor 0) cannot pull:
+        // the linearised rarefaction of the two-shock solver would otherwise return a negative
+        // pressure where a solid runs away from the gas behind it, and that tension would drag
+        // the gas along, doing negative work on it. With p* at the floor the sides separate:
+        // u* is then the impedance-weighted mean of the two sides' release velocities (the
+        // unclamped linear solution), which the much stiffer side dominates.
+        pc.scratch.pstar[k] = ps.max(floor);
     }
 
     // --- Lagrangian step (cells 1..n-2). ---
-    let mut stats = SweepStats::default();
     for k in 1..n {
         pc.scratch.xl[k] = pc.xf[k] + pc.scratch.ustar[k] * dt;
     }
@@ -515,7 +721,10 @@ pub fn sweep(
                 volume: vl,
             });
         }
-        stats.max_volume_change = stats.max_volume_change.max(((vl - v) / v).abs());
+        // Ghost cells are some other block's interior (or a mirror): only the interior counts.
+        if i >= NG && i < n - NG {
+            stats.max_volume_change = stats.max_volume_change.max(((vl - v) / v).abs());
+        }
         pc.scratch.vol_l[i] = vl;
         let (ul, ur) = (pc.scratch.ustar[i], pc.scratch.ustar[i + 1]);
         let (pl, pr) = (pc.scratch.pstar[i], pc.scratch.pstar[i + 1]);
@@ -531,6 +740,22 @@ pub fn sweep(
         if pc.radial {
             // Hoop term: ∫ p dA over the r-faces' difference (the p/r source of the r-momentum).
             p_new += dt * pc.scratch.p[i] * (ar - al);
+        }
+        let fill_only = (0..nm).all(|m| mats[m].background || !pc.scratch.active[m * n + i]);
+        if fill_only {
+            // A cell of nothing but the fill, light next to the dense materials, must not be
+            // flung by the face pressures its neighbours set: its new velocity stays within
+            // those of its faces and its own (what a Godunov step gives within its CFL limit,
+            // which the fill's sound speed does not take part in). The kinetic energy this
+            // takes off stays as heat; the momentum is counted.
+            let u_old = p_old / mass;
+            let lo = u_old.min(ul).min(ur);
+            let hi = u_old.max(ul).max(ur);
+            let clamped = (p_new / mass).clamp(lo, hi) * mass;
+            if i >= NG && i < n - NG {
+                stats.cap_momentum[0] += p_new - clamped;
+            }
+            p_new = clamped;
         }
         let e_tot_old = ie0 + 0.5 * p_old * p_old / mass;
         let e_tot_new = e_tot_old - dt * (ar * pr * ur - al * pl * ul);
@@ -550,24 +775,32 @@ pub fn sweep(
             };
         }
         partition(params.closure, &cm[..nm], dv, &mut dvm[..nm]);
-        // Reversible work −p ΔV per material; the remainder (shock dissipation and the
-        // difference between p* and the material pressures) is shared by mass.
+        // Reversible work per material (trapezoidal, see `material_work`); passive slivers do
+        // none. The remainder (shock dissipation and the difference between the face work and
+        // the materials' own) is deposited by mass.
         let mut w_sum = 0.0;
         for m in 0..nm {
             let k = m * n + i;
             let w = if pc.scratch.active[k] {
-                -pc.scratch.pm[k] * dvm[m]
+                material_work(
+                    pc.vol[k],
+                    pc.mass[k],
+                    dvm[m],
+                    pc.scratch.pm[k],
+                    pc.scratch.dpdr[k],
+                    pc.scratch.dpde[k],
+                )
             } else {
-                -pc.scratch.p[i] * dvm[m]
+                0.0
             };
             pc.ie[k] += w;
             w_sum += w;
             pc.vol[k] += dvm[m];
         }
-        let resid = d_ie - w_sum;
-        for m in 0..nm {
-            let k = m * n + i;
-            pc.ie[k] += resid * pc.mass[k] / mass;
+        deposit_by_mass(pc, mats, params, i, d_ie - w_sum);
+        let added = apply_floors(pc, mats, i);
+        if i >= NG && i < n - NG {
+            stats.floor_energy += added;
         }
     }
 
@@ -761,6 +994,12 @@ pub fn sweep(
                 });
             }
         }
+        // Mass the donor's other face has already taken this sweep.
+        let prior: f64 = if taken_from == d {
+            taken_m[..nm].iter().sum()
+        } else {
+            0.0
+        };
         let mut fm_tot = 0.0;
         for m in 0..nm {
             let kd = m * n + d;
@@ -782,16 +1021,27 @@ pub fn sweep(
             fm_tot += dm;
         }
         taken_from = if d == k { k } else { usize::MAX };
-        let u_slab = pc.scratch.u[d] + pc.scratch.du[d] * xi;
+        // The slab's velocity departs from the donor's mean by at most (what stays) / (what
+        // goes) times the slope's departure, so the velocity of what stays in the donor moves
+        // no further from the mean than the slope does: a donor that gives up nearly all its
+        // mass (a light fill cell that expanded) would otherwise keep a momentum residue on a
+        // vanishing mass, i.e. an unbounded velocity.
+        let mass_d: f64 = (0..nm).map(|m| pc.mass[m * n + d]).sum();
+        let stays = (mass_d - prior - fm_tot).max(0.0);
+        let xi_u = if fm_tot > stays {
+            xi * stays / fm_tot
+        } else {
+            xi
+        };
+        let u_slab = pc.scratch.u[d] + pc.scratch.du[d] * xi_u;
         pc.scratch.f_mom_n[k] = sign * fm_tot * u_slab;
         let mut ke = 0.5 * fm_tot * u_slab * u_slab;
-        let mass_d: f64 = (0..nm).map(|m| pc.mass[m * n + d]).sum();
         for t in 0..nt {
             let ut = if mass_d > 0.0 {
                 pc.mom_t[t * n + d] / mass_d
             } else {
                 0.0
-            } + pc.scratch.dut[t * n + d] * xi;
+            } + pc.scratch.dut[t * n + d] * xi_u;
             pc.scratch.f_mom_t[t * nf + k] = sign * fm_tot * ut;
             ke += 0.5 * fm_tot * ut * ut;
         }
@@ -833,12 +1083,12 @@ pub fn sweep(
                 ke_new += 0.5 * pt * pt / mass;
             }
         }
-        let heat = ke_carried - ke_new;
         if mass > 0.0 {
-            for m in 0..nm {
-                let k = m * n + i;
-                pc.ie[k] += heat * pc.mass[k] / mass;
-            }
+            deposit_by_mass(pc, mats, params, i, ke_carried - ke_new);
+        }
+        let added = apply_floors(pc, mats, i);
+        if i >= NG && i < n - NG {
+            stats.floor_energy += added;
         }
         // Volumes: the fluxes close the Eulerian volume to round-off; remove that residue.
         let v = pc.cell_volume(i);

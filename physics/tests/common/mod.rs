@@ -20,7 +20,7 @@ pub fn ideal_gas(gamma: f64) -> MaterialModel {
         eos: spec.build().unwrap(),
         shock_slope: 0.5 * (gamma + 1.0),
         p_min: 0.0,
-        limits_dt: true,
+        background: false,
     }
 }
 
@@ -38,7 +38,7 @@ pub fn stiffened(gamma: f64, p_inf: f64, rho0: f64) -> MaterialModel {
         eos: spec.build().unwrap(),
         shock_slope: 0.5 * (gamma + 1.0),
         p_min: -1e30,
-        limits_dt: true,
+        background: false,
     }
 }
 
@@ -50,7 +50,7 @@ pub fn library(name: &str, shock_slope: f64, gas: bool) -> MaterialModel {
         eos: e.eos.build().unwrap(),
         shock_slope,
         p_min: if gas { 0.0 } else { -1e30 },
-        limits_dt: !gas,
+        background: gas,
     }
 }
 
