@@ -33,7 +33,9 @@
 
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_benches::{machine_busy_seconds, process_cpu_seconds, rate_of, time_repeats, Rate};
-use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
+use didymos_physics::hydro::{
+    Boundaries, Boundary, HydroConfig, Level, MaterialModel, SweepParams,
+};
 use didymos_physics::materials;
 use didymos_physics::shapes::Shape;
 use didymos_physics::state;
@@ -90,7 +92,14 @@ fn rz_level(dx: f64, mats: Vec<MaterialModel>) -> Result<Level<2>, String> {
         [BLOCK, BLOCK],
         mats,
         boundaries,
-        HydroConfig::default(),
+        // As a run configures it: the fill's speed cap at the fastest initial speed.
+        HydroConfig {
+            sweep: SweepParams {
+                fill_speed_cap: 5000.0,
+                ..SweepParams::default()
+            },
+            ..HydroConfig::default()
+        },
         nx,
     )?;
     // Dense materials: distension 1 in every material's slot, as a run initialises it.

@@ -14,6 +14,7 @@ use super::sweep::{sweep, FaceFlux, Pencil, SweepError, SweepMaterial, SweepPara
 use crate::eos::Eos;
 use didymos_amr::{CoordSys, Geometry, IndexBox, IntVect};
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// A material as the solver sees it.
 #[derive(Debug)]
@@ -84,6 +85,8 @@ pub enum DtLimit {
 /// State of one block, structure of arrays over its ghosted box (x fastest).
 #[derive(Clone, Debug)]
 pub struct BlockState<const D: usize> {
+    /// Refinement level (0 the coarsest); `interior` and `ghosted` are boxes on its lattice.
+    pub level: u32,
     /// Interior cells.
     pub interior: IndexBox<D>,
     /// Interior grown by `NG`.
@@ -142,11 +145,30 @@ pub struct StepError {
 /// Where a ghost cell's value comes from.
 #[derive(Clone, Copy, Debug)]
 enum Source {
-    /// Copy of block `b`'s cell `idx`; momentum components in `flip` (bit d) change sign.
+    /// Copy of block `b`'s cell `idx` on the same level; momentum components in `flip`
+    /// (bit d) change sign.
     Cell { b: u32, idx: u32, flip: u8 },
+    /// The part of coarser block `b`'s cell `idx` that the (finer) ghost cell covers: the
+    /// coarse cell's extensive quantities times `ratio` = V_ghost / V_coarse, i.e. its
+    /// intensive state (densities, specific energies, velocity, fractions) unchanged. Piecewise
+    /// constant, so interfaces stay sharp and the ghost holds no new mixed cells.
+    Coarse {
+        b: u32,
+        idx: u32,
+        flip: u8,
+        ratio: f64,
+    },
+    /// The sum of the 2^D cells `idx` of finer block `b` that the (coarser) ghost cell
+    /// covers (extensive quantities summed, history fields mass-weighted).
+    Fine { b: u32, idx: [u32; 8], flip: u8 },
     /// Prescribed inflow state of boundary `side` (dim × 2 + hi).
     Inflow { side: u8 },
 }
+
+/// How the neighbour across a block face relates to the block, per pencil: bit 0 the low face
+/// is coarse–fine, bit 1 the high face. Used to record the fluxes the coarse–fine correction
+/// needs.
+type FaceKinds = Vec<u8>;
 
 /// One level of blocks and the scheme that advances it.
 #[derive(Debug)]
@@ -176,6 +198,12 @@ pub struct Level<const D: usize> {
     /// How many cycles each limit set the step: CFL, volume change, growth, end time.
     pub dt_limit_counts: [u64; 4],
     plan: Vec<Vec<(u32, Source)>>,
+    /// Per block and direction, the coarse–fine flags of each pencil's end faces.
+    face_kinds: Vec<Vec<FaceKinds>>,
+    /// Block of each (level, block index) key, for the ghost plan and the flux correction.
+    owners: HashMap<(u32, IntVect<D>), usize>,
+    /// Cells per block per axis.
+    block_shape: IntVect<D>,
     /// Position- and time-dependent state of the inflow sides, if installed.
     inflow_fn: Option<InflowFunction<D>>,
     /// Copy of the start state of a cycle (symmetric split), kept to avoid reallocating.
@@ -195,28 +223,71 @@ impl<const D: usize> Level<D> {
         config: HydroConfig,
         nextra: usize,
     ) -> Result<Self, String> {
+        let domain = geom.domain(0);
+        let shape = IntVect::new(block);
+        let mut leaves = Vec::new();
+        for d in 0..D {
+            if block[d] <= 0 || domain.shape().0[d] % block[d] != 0 {
+                return Err(format!(
+                    "the domain {:?} is not a whole number of {block:?} blocks",
+                    domain.shape().0
+                ));
+            }
+        }
+        let base = IndexBox::new(
+            IntVect::ZERO,
+            IntVect::new(std::array::from_fn(|d| domain.shape().0[d] / shape.0[d])),
+        );
+        for c in base.cells() {
+            leaves.push((0, c));
+        }
+        Self::with_leaves(geom, block, &leaves, materials, boundaries, config, nextra)
+    }
+
+    /// A mesh of leaf blocks on several refinement levels (ratio 2), empty of material.
+    /// `leaves` lists each block as (level, block index on that level's block lattice): block
+    /// `j` of level `l` covers cells `j·block … (j + 1)·block − 1` of level `l`. The leaves
+    /// must tile the domain without overlap, and blocks that touch (across a face, an edge or
+    /// a corner) must differ by at most one level; the block extent must be at least the
+    /// ghost depth on every axis. Blocks are stored in the order given.
+    pub fn with_leaves(
+        geom: Geometry<D>,
+        block: [i64; D],
+        leaves: &[(u32, IntVect<D>)],
+        materials: Vec<MaterialModel>,
+        boundaries: Boundaries<D>,
+        config: HydroConfig,
+        nextra: usize,
+    ) -> Result<Self, String> {
         if materials.is_empty() || materials.len() > MAX_MATERIALS {
             return Err(format!(
                 "between 1 and {MAX_MATERIALS} materials are supported, got {}",
                 materials.len()
             ));
         }
-        let domain = geom.domain(0);
-        let tiles = domain
-            .split(IntVect::new(block))
-            .map_err(|e| format!("block layout: {e}"))?;
+        let shape = IntVect::new(block);
+        if (0..D).any(|d| block[d] < NG as i64) {
+            return Err(format!(
+                "blocks of {block:?} cells are smaller than the {NG} ghost layers"
+            ));
+        }
         let nm = materials.len();
-        let mut blocks = Vec::new();
-        for t in tiles {
-            if t.shape() != IntVect::new(block) {
+        let mut blocks = Vec::with_capacity(leaves.len());
+        let mut covered = 0.0f64;
+        for &(level, j) in leaves {
+            let lo = IntVect::new(std::array::from_fn(|d| j.0[d] * block[d]));
+            let t = IndexBox::new(lo, lo + shape);
+            if !geom.domain(level).contains_box(&t) {
                 return Err(format!(
-                    "the domain {:?} is not a whole number of {block:?} blocks",
-                    domain.shape().0
+                    "block {:?} of level {level} lies outside the domain",
+                    j.0
                 ));
             }
+            covered += 0.5f64.powi((level as i32) * D as i32);
             let ghosted = t.grow(NG as i64);
             let n = ghosted.num_cells() as usize;
             blocks.push(BlockState {
+                level,
                 interior: t,
                 ghosted,
                 mom: vec![0.0; D * n],
@@ -225,6 +296,15 @@ impl<const D: usize> Level<D> {
                 ie: vec![0.0; nm * n],
                 extra: vec![0.0; nm * nextra * n],
             });
+        }
+        // The leaves must cover the domain exactly once: their level-0 measure adds up to the
+        // domain's (overlaps are caught by the owner map below).
+        let base_blocks =
+            geom.domain(0).num_cells() as f64 / shape.0.iter().product::<i64>() as f64;
+        if (covered - base_blocks).abs() > 1e-9 * base_blocks {
+            return Err(format!(
+                "the leaves cover {covered} base blocks of the domain's {base_blocks}"
+            ));
         }
         if geom.coord() == CoordSys::Axisymmetric
             && geom.lo()[0] == 0.0
@@ -246,6 +326,9 @@ impl<const D: usize> Level<D> {
             budget: BoundaryBudget::new(nm, D),
             dt_limit_counts: [0; 4],
             plan: Vec::new(),
+            face_kinds: Vec::new(),
+            owners: HashMap::new(),
+            block_shape: shape,
             inflow_fn: None,
             spare: Vec::new(),
         };
@@ -253,29 +336,50 @@ impl<const D: usize> Level<D> {
         Ok(lvl)
     }
 
-    /// Builds the ghost-exchange plan once (same-level copies and boundary mappings).
-    fn build_plan(&mut self) -> Result<(), String> {
-        let domain = self.geom.domain(0);
-        let (lo, hi) = (domain.lo(), domain.hi());
-        let bshape = self.blocks[0].interior.shape();
-        let nb: Vec<i64> = (0..D).map(|d| (hi.0[d] - lo.0[d]) / bshape.0[d]).collect();
-        let owner = |c: IntVect<D>| -> usize {
-            let mut b = 0i64;
-            let mut stride = 1i64;
-            for d in 0..D {
-                b += ((c.0[d] - lo.0[d]) / bshape.0[d]) * stride;
-                stride *= nb[d];
-            }
-            b as usize
+    /// The block holding cell `c` of level `level` and how it relates: the same level, one
+    /// coarser, or one finer (then the block holds all 2^D children of `c`).
+    fn locate(&self, level: u32, c: IntVect<D>) -> Option<(usize, i32)> {
+        let bs = self.block_shape;
+        let key = |l: u32, x: IntVect<D>| {
+            (
+                l,
+                IntVect::new(std::array::from_fn(|d| x.0[d].div_euclid(bs.0[d]))),
+            )
         };
-        // Tiles are produced x-fastest by IndexBox::split; check the owner map agrees.
-        for (i, b) in self.blocks.iter().enumerate() {
-            if owner(b.interior.lo()) != i {
-                return Err("block order does not match the tiling order".into());
+        if let Some(&b) = self.owners.get(&key(level, c)) {
+            return Some((b, 0));
+        }
+        if level > 0 {
+            if let Some(&b) = self.owners.get(&key(level - 1, c.coarsen(2))) {
+                return Some((b, -1));
             }
         }
+        self.owners
+            .get(&key(level + 1, c.refine(2)))
+            .map(|&b| (b, 1))
+    }
+
+    /// Builds the ghost-exchange plan once per mesh (same-level copies, coarse-to-fine and
+    /// fine-to-coarse transfers, boundary mappings) and the coarse–fine face flags.
+    fn build_plan(&mut self) -> Result<(), String> {
+        let bs = self.block_shape;
+        let mut owners = HashMap::with_capacity(self.blocks.len());
+        for (i, b) in self.blocks.iter().enumerate() {
+            let j = IntVect::new(std::array::from_fn(|d| b.interior.lo().0[d] / bs.0[d]));
+            if owners.insert((b.level, j), i).is_some() {
+                return Err(format!(
+                    "block {:?} of level {} is given twice",
+                    j.0, b.level
+                ));
+            }
+        }
+        self.owners = owners;
         let mut plan = Vec::with_capacity(self.blocks.len());
+        let mut kinds_all = Vec::with_capacity(self.blocks.len());
         for b in &self.blocks {
+            let level = b.level;
+            let domain = self.geom.domain(level);
+            let (lo, hi) = (domain.lo(), domain.hi());
             let mut entries = Vec::new();
             for c in b.ghosted.cells() {
                 if b.interior.contains(c) {
@@ -320,19 +424,86 @@ impl<const D: usize> Level<D> {
                 let src = match inflow {
                     Some(side) => Source::Inflow { side },
                     None => {
-                        let ob = owner(g);
-                        Source::Cell {
-                            b: ob as u32,
-                            idx: self.blocks[ob].index(g) as u32,
-                            flip,
+                        let (ob, rel) = self.locate(level, g).ok_or_else(|| {
+                            format!(
+                                "ghost cell {:?} of a level-{level} block has no source: the \
+                                 blocks are not 2:1 balanced",
+                                c.0
+                            )
+                        })?;
+                        let o = &self.blocks[ob];
+                        match rel {
+                            0 => Source::Cell {
+                                b: ob as u32,
+                                idx: o.index(g) as u32,
+                                flip,
+                            },
+                            -1 => {
+                                let gc = g.coarsen(2);
+                                // The mirrored or wrapped cell's volume: the ghost itself may
+                                // lie beyond the axis, where the geometry's volume is negative.
+                                let ratio = self.geom.cell_volume(level, g).abs()
+                                    / self.geom.cell_volume(level - 1, gc).abs();
+                                Source::Coarse {
+                                    b: ob as u32,
+                                    idx: o.index(gc) as u32,
+                                    flip,
+                                    ratio,
+                                }
+                            }
+                            _ => {
+                                let mut idx = [0u32; 8];
+                                let kids =
+                                    IndexBox::new(g.refine(2), g.refine(2) + IntVect::splat(2));
+                                for (k, f) in kids.cells().enumerate() {
+                                    idx[k] = o.index(f) as u32;
+                                }
+                                Source::Fine {
+                                    b: ob as u32,
+                                    idx,
+                                    flip,
+                                }
+                            }
                         }
                     }
                 };
                 entries.push((local, src));
             }
             plan.push(entries);
+            // Coarse–fine flags of each pencil's end faces, per direction.
+            let mut per_dir = Vec::with_capacity(D);
+            for d in 0..D {
+                let mut flags = Vec::new();
+                for start in pencil_starts(b, d) {
+                    let mut f = 0u8;
+                    for (bit, cell) in [
+                        (1u8, {
+                            let mut q = start;
+                            q.0[d] = b.interior.lo().0[d] - 1;
+                            q
+                        }),
+                        (2u8, {
+                            let mut q = start;
+                            q.0[d] = b.interior.hi().0[d];
+                            q
+                        }),
+                    ] {
+                        if domain.contains(cell) {
+                            if let Some((_, rel)) = self.locate(level, cell) {
+                                if rel != 0 {
+                                    f |= bit;
+                                }
+                            }
+                        }
+                    }
+                    flags.push(f);
+                }
+                per_dir.push(flags);
+            }
+            kinds_all.push(per_dir);
         }
         self.plan = plan;
+        self.face_kinds = kinds_all;
         Ok(())
     }
 
@@ -384,6 +555,67 @@ impl<const D: usize> Level<D> {
                                 buf.push(s.extra[q * n + i]);
                             }
                         }
+                        Source::Coarse {
+                            b,
+                            idx,
+                            flip,
+                            ratio,
+                        } => {
+                            let s = &blocks[b as usize];
+                            let (i, n) = (idx as usize, s.ncell());
+                            for d in 0..D {
+                                let v = s.mom[d * n + i] * ratio;
+                                buf.push(if flip & (1 << d) != 0 { -v } else { v });
+                            }
+                            for m in 0..nm {
+                                buf.push(s.vol[m * n + i] * ratio);
+                                buf.push(s.mass[m * n + i] * ratio);
+                                buf.push(s.ie[m * n + i] * ratio);
+                            }
+                            for q in 0..nm * nx {
+                                buf.push(s.extra[q * n + i]);
+                            }
+                        }
+                        Source::Fine { b, idx, flip } => {
+                            let s = &blocks[b as usize];
+                            let n = s.ncell();
+                            let kids = &idx[..1 << D];
+                            for d in 0..D {
+                                let v: f64 = kids.iter().map(|&k| s.mom[d * n + k as usize]).sum();
+                                buf.push(if flip & (1 << d) != 0 { -v } else { v });
+                            }
+                            for m in 0..nm {
+                                let sum = |a: &[f64]| -> f64 {
+                                    kids.iter().map(|&k| a[m * n + k as usize]).sum()
+                                };
+                                buf.push(sum(&s.vol));
+                                buf.push(sum(&s.mass));
+                                buf.push(sum(&s.ie));
+                            }
+                            // History fields are per unit mass: mass-weighted means.
+                            for m in 0..nm {
+                                let mt: f64 =
+                                    kids.iter().map(|&k| s.mass[m * n + k as usize]).sum();
+                                for x in 0..nx {
+                                    let q = m * nx + x;
+                                    let v = if mt > 0.0 {
+                                        kids.iter()
+                                            .map(|&k| {
+                                                s.mass[m * n + k as usize]
+                                                    * s.extra[q * n + k as usize]
+                                            })
+                                            .sum::<f64>()
+                                            / mt
+                                    } else {
+                                        kids.iter()
+                                            .map(|&k| s.extra[q * n + k as usize])
+                                            .sum::<f64>()
+                                            / kids.len() as f64
+                                    };
+                                    buf.push(v);
+                                }
+                            }
+                        }
                         Source::Inflow { side } => {
                             let d = (side / 2) as usize;
                             let bc = if side % 2 == 0 {
@@ -395,7 +627,7 @@ impl<const D: usize> Level<D> {
                                 .ghosted
                                 .cell_at(local as usize)
                                 .unwrap_or(dst.ghosted.lo());
-                            let v = geom.cell_volume(0, c).abs();
+                            let v = geom.cell_volume(dst.level, c).abs();
                             let mut push = |st: &InflowState| {
                                 let mass = st.density * v;
                                 for d in 0..D {
@@ -411,7 +643,12 @@ impl<const D: usize> Level<D> {
                             };
                             match (inflow_fn, bc) {
                                 (Some(f), _) => {
-                                    push(&(f.0)(d, side % 2 == 1, geom.cell_center(0, c), t));
+                                    push(&(f.0)(
+                                        d,
+                                        side % 2 == 1,
+                                        geom.cell_center(dst.level, c),
+                                        t,
+                                    ));
                                 }
                                 (None, Boundary::Inflow(st)) => push(st),
                                 // The plan maps only inflow sides here.
@@ -461,12 +698,12 @@ impl<const D: usize> Level<D> {
     ) {
         let nm = self.nmat();
         let geom = &self.geom;
-        let dx = geom.cell_size(0);
         self.blocks.par_iter_mut().for_each(|b| {
             let n = b.ncell();
+            let dx = geom.cell_size(b.level);
             for c in b.interior.cells() {
                 let i = b.index(c);
-                let ctr = geom.cell_center(0, c);
+                let ctr = geom.cell_center(b.level, c);
                 let mut lo = [0.0; 3];
                 let mut hi = [0.0; 3];
                 for d in 0..D {
@@ -477,7 +714,7 @@ impl<const D: usize> Level<D> {
                 if f <= 0.0 {
                     continue;
                 }
-                let v = geom.cell_volume(0, c);
+                let v = geom.cell_volume(b.level, c);
                 let keep = 1.0 - f;
                 for d in 0..D {
                     b.mom[d * n + i] *= keep;
@@ -581,13 +818,13 @@ impl<const D: usize> Level<D> {
         let nm = self.nmat();
         let geom = &self.geom;
         let mats = &self.materials;
-        let dx = geom.cell_size(0);
         let passive = self.config.sweep.passive_fraction;
         let rates: Vec<f64> = self
             .blocks
             .par_iter()
             .map(|b| {
                 let n = b.ncell();
+                let dx = geom.cell_size(b.level);
                 let mut rate = 0.0f64; // max (|u| + c)/Δx over cells and directions
                 for c in b.interior.cells() {
                     let i = b.index(c);
@@ -770,8 +1007,6 @@ impl<const D: usize> Level<D> {
         let nm = self.nmat();
         let nx = self.nextra;
         let geom = &self.geom;
-        let domain = geom.domain(0);
-        let dx = geom.cell_size(0);
         let radial_sys = geom.coord() == CoordSys::Axisymmetric;
         let mats: Vec<SweepMaterial> = self
             .materials
@@ -791,8 +1026,8 @@ impl<const D: usize> Level<D> {
             .collect();
         let params = self.config.sweep;
         let (cycle, time) = (self.cycle, self.time);
-        type BlockResult = Result<(f64, FillTally, Vec<(bool, FaceFlux)>), StepError>;
-        let results: Vec<BlockResult> = self
+        let face_kinds = &self.face_kinds;
+        let results: Vec<Result<BlockSweep<D>, StepError>> = self
             .blocks
             .par_iter_mut()
             .enumerate()
@@ -807,30 +1042,22 @@ impl<const D: usize> Level<D> {
                     // pencils scatter as they go, and neighbouring blocks must see the same data.
                     vol0.clear();
                     vol0.extend_from_slice(&b.vol);
+                    let domain = geom.domain(b.level);
+                    let dx = geom.cell_size(b.level);
                     let n_along = b.ghosted.shape().0[d] as usize;
                     pc.resize(n_along);
                     let ncell = b.ncell();
-                    let mut max_dv = 0.0f64;
-                    let mut fill = FillTally::new(D);
-                    let mut fluxes = Vec::new();
+                    let mut out = BlockSweep {
+                        max_dv: 0.0,
+                        fill: FillTally::new(D),
+                        boundary: Vec::new(),
+                        coarse_fine: Vec::new(),
+                    };
                     let lo_bnd = b.interior.lo().0[d] == domain.lo().0[d];
                     let hi_bnd = b.interior.hi().0[d] == domain.hi().0[d];
-                    // Pencils: every interior transverse position.
-                    let mut tbox = b.interior;
-                    tbox = IndexBox::new(
-                        {
-                            let mut l = tbox.lo();
-                            l.0[d] = b.ghosted.lo().0[d];
-                            l
-                        },
-                        {
-                            let mut h = tbox.hi();
-                            h.0[d] = b.ghosted.lo().0[d] + 1;
-                            h
-                        },
-                    );
-                    for start in tbox.cells() {
-                        let ctr = geom.cell_center(0, start);
+                    let kinds = &face_kinds[bi][d];
+                    for (p_i, start) in pencil_starts(b, d).enumerate() {
+                        let ctr = geom.cell_center(b.level, start);
                         // Geometry of the pencil.
                         pc.radial = radial_sys && d == 0;
                         let mut cross = 1.0;
@@ -894,8 +1121,8 @@ impl<const D: usize> Level<D> {
                                 detail,
                             }
                         })?;
-                        max_dv = max_dv.max(st.max_volume_change);
-                        fill.energy += st.floor_energy - st.cap_energy;
+                        out.max_dv = out.max_dv.max(st.max_volume_change);
+                        out.fill.energy += st.floor_energy - st.cap_energy;
                         let mut t = 0;
                         for e in 0..D {
                             let j = if e == d {
@@ -904,13 +1131,27 @@ impl<const D: usize> Level<D> {
                                 t += 1;
                                 t
                             };
-                            fill.momentum[e] -= st.cap_momentum[j];
+                            out.fill.momentum[e] -= st.cap_momentum[j];
                         }
                         if lo_bnd {
-                            fluxes.push((false, pc.face_flux(NG, dt)));
+                            out.boundary.push((false, pc.face_flux(NG, dt)));
                         }
                         if hi_bnd {
-                            fluxes.push((true, pc.face_flux(n_along - NG, dt)));
+                            out.boundary.push((true, pc.face_flux(n_along - NG, dt)));
+                        }
+                        // Fluxes through coarse–fine faces, keyed by the face (the cell on its
+                        // high side) and whether this block lies on the face's high side.
+                        let flags = kinds.get(p_i).copied().unwrap_or(0);
+                        if flags & 1 != 0 {
+                            let mut f = start;
+                            f.0[d] = b.interior.lo().0[d];
+                            out.coarse_fine.push((f, true, pc.face_flux(NG, dt)));
+                        }
+                        if flags & 2 != 0 {
+                            let mut f = start;
+                            f.0[d] = b.interior.hi().0[d];
+                            out.coarse_fine
+                                .push((f, false, pc.face_flux(n_along - NG, dt)));
                         }
                         // Scatter the interior.
                         for i in NG..n_along - NG {
@@ -935,24 +1176,235 @@ impl<const D: usize> Level<D> {
                             }
                         }
                     }
-                    Ok((max_dv, fill, fluxes))
+                    Ok(out)
                 },
             )
             .collect();
         let mut max_dv = 0.0f64;
-        for r in results {
-            let (dv, fill, fluxes) = r?;
-            max_dv = max_dv.max(dv);
-            budget.fill_energy += fill.energy;
-            for (a, b) in budget.fill_momentum.iter_mut().zip(&fill.momentum) {
+        let mut coarse_fine = Vec::new();
+        for (bi, r) in results.into_iter().enumerate() {
+            let r = r?;
+            max_dv = max_dv.max(r.max_dv);
+            budget.fill_energy += r.fill.energy;
+            for (a, b) in budget.fill_momentum.iter_mut().zip(&r.fill.momentum) {
                 *a += b;
             }
-            for (hi, f) in fluxes {
+            for (hi, f) in r.boundary {
                 budget.add_face(d, hi, &f);
             }
+            for (face, high_side, f) in r.coarse_fine {
+                coarse_fine.push((bi, face, high_side, f));
+            }
+        }
+        if !coarse_fine.is_empty() {
+            self.correct_coarse_fine(d, coarse_fine)?;
         }
         Ok(max_dv)
     }
+
+    /// Refluxing (Berger & Colella 1989, J. Comput. Phys. 82, 64): at every coarse–fine face
+    /// of direction `d`, the coarse cell's update is redone with the sum of the fine fluxes
+    /// through the face in place of its own, so that per-material volume, mass, internal energy
+    /// and history fields, the momentum and the total energy leave the fine side exactly as
+    /// they enter the coarse side. The coarse cell's kinetic energy changes with its momentum;
+    /// the difference from the corrected total-energy flux is deposited as heat by the rule of
+    /// the sweep (the non-fill materials first). Records are applied in block order, so the
+    /// result does not depend on the thread count.
+    fn correct_coarse_fine(
+        &mut self,
+        d: usize,
+        records: Vec<(usize, IntVect<D>, bool, FaceFlux)>,
+    ) -> Result<(), StepError> {
+        let nm = self.nmat();
+        let nx = self.nextra;
+        // Fine faces, by (level, face).
+        let mut fine: HashMap<(u32, IntVect<D>), usize> = HashMap::new();
+        for (k, (bi, face, _, _)) in records.iter().enumerate() {
+            fine.insert((self.blocks[*bi].level, *face), k);
+        }
+        let passive = self.config.sweep.passive_fraction;
+        for (bi, face, high_side, fc) in &records {
+            let level = self.blocks[*bi].level;
+            // Is this block the coarse side? Then the faces one level finer exist.
+            let first_fine = face.refine(2);
+            if !fine.contains_key(&(level + 1, first_fine)) {
+                continue;
+            }
+            let mut sum = FaceFlux {
+                vol: vec![0.0; nm],
+                mass: vec![0.0; nm],
+                ie: vec![0.0; nm],
+                ke: 0.0,
+                mom_n: 0.0,
+                mom_t: vec![0.0; D - 1],
+                work: 0.0,
+                extra: vec![0.0; nm * nx],
+            };
+            let mut tr = IntVect::splat(2);
+            tr.0[d] = 1;
+            for f in IndexBox::new(first_fine, first_fine + tr).cells() {
+                let Some(&k) = fine.get(&(level + 1, f)) else {
+                    return Err(StepError {
+                        cycle: self.cycle,
+                        time: self.time,
+                        block: *bi,
+                        cell: f.0.to_vec(),
+                        detail: "a coarse–fine face has no fine flux (unbalanced mesh)".into(),
+                    });
+                };
+                let ff = &records[k].3;
+                for m in 0..nm {
+                    sum.vol[m] += ff.vol[m];
+                    sum.mass[m] += ff.mass[m];
+                    sum.ie[m] += ff.ie[m];
+                }
+                for q in 0..nm * nx {
+                    sum.extra[q] += ff.extra[q];
+                }
+                sum.ke += ff.ke;
+                sum.mom_n += ff.mom_n;
+                for t in 0..D - 1 {
+                    sum.mom_t[t] += ff.mom_t[t];
+                }
+                sum.work += ff.work;
+            }
+            // The coarse cell next to the face and the sign of the correction: a cell on the
+            // face's low side lost the face flux, one on its high side gained it.
+            let (cell, s) = if *high_side {
+                (*face, 1.0)
+            } else {
+                let mut c = *face;
+                c.0[d] -= 1;
+                (c, -1.0)
+            };
+            let delta = |coarse: f64, fine: f64| s * (fine - coarse);
+            let geom_v = self.geom.cell_volume(level, cell).abs();
+            let mats = &self.materials;
+            let b = &mut self.blocks[*bi];
+            let n = b.ncell();
+            let i = b.index(cell);
+            let mass0: f64 = (0..nm).map(|m| b.mass[m * n + i]).sum();
+            let ke0 = kinetic(b, i, mass0);
+            // Change of the cell's total energy the correction makes, and the change of its
+            // internal energy applied so far.
+            let mut e_delta = delta(fc.ke, sum.ke) + delta(fc.work, sum.work);
+            let mut ie_applied = 0.0;
+            for m in 0..nm {
+                let k = m * n + i;
+                let m_old = b.mass[k];
+                b.vol[k] += delta(fc.vol[m], sum.vol[m]);
+                b.mass[k] += delta(fc.mass[m], sum.mass[m]);
+                let die = delta(fc.ie[m], sum.ie[m]);
+                b.ie[k] += die;
+                e_delta += die;
+                ie_applied += die;
+                for x in 0..nx {
+                    let q = m * nx + x;
+                    let amount = b.extra[q * n + i] * m_old + delta(fc.extra[q], sum.extra[q]);
+                    b.extra[q * n + i] = if b.mass[k] > 0.0 {
+                        amount / b.mass[k]
+                    } else {
+                        0.0
+                    };
+                }
+                // A material the correction drains to a round-off negative is emptied (the
+                // mass so dropped is below 1e-12 of the cell's, far under the closure bars).
+                if b.mass[k] < 0.0 && -b.mass[k] <= 1e-12 * mass0 {
+                    ie_applied -= b.ie[k];
+                    b.ie[k] = 0.0;
+                    b.mass[k] = 0.0;
+                    b.vol[k] = 0.0;
+                }
+                if b.mass[k] < 0.0 || !b.ie[k].is_finite() {
+                    return Err(StepError {
+                        cycle: self.cycle,
+                        time: self.time,
+                        block: *bi,
+                        cell: cell.0.to_vec(),
+                        detail: format!(
+                            "material `{}`: mass {:e} kg after the coarse–fine flux correction",
+                            mats[m].name, b.mass[k]
+                        ),
+                    });
+                }
+            }
+            b.mom[d * n + i] += delta(fc.mom_n, sum.mom_n);
+            let mut t = 0;
+            for e in 0..D {
+                if e != d {
+                    b.mom[e * n + i] += delta(fc.mom_t[t], sum.mom_t[t]);
+                    t += 1;
+                }
+            }
+            let mass1: f64 = (0..nm).map(|m| b.mass[m * n + i]).sum();
+            let ke1 = kinetic(b, i, mass1);
+            // Total energy changes by e_delta: the heat is what the kinetic energy and the
+            // internal-energy fluxes did not take.
+            let heat = e_delta - (ke1 - ke0) - ie_applied;
+            let host = |m: usize| {
+                !mats[m].background
+                    && b.vol[m * n + i] > passive * geom_v
+                    && b.mass[m * n + i] > 0.0
+            };
+            let host_mass: f64 = (0..nm)
+                .filter(|&m| host(m))
+                .map(|m| b.mass[m * n + i])
+                .sum();
+            if host_mass > 0.0 {
+                for m in 0..nm {
+                    if host(m) {
+                        b.ie[m * n + i] += heat * b.mass[m * n + i] / host_mass;
+                    }
+                }
+            } else if mass1 > 0.0 {
+                for m in 0..nm {
+                    b.ie[m * n + i] += heat * b.mass[m * n + i] / mass1;
+                }
+            }
+            let vsum: f64 = (0..nm).map(|m| b.vol[m * n + i].max(0.0)).sum();
+            for m in 0..nm {
+                let k = m * n + i;
+                b.vol[k] = if vsum > 0.0 {
+                    b.vol[k].max(0.0) * geom_v / vsum
+                } else {
+                    0.0
+                };
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Kinetic energy of cell `i` of `b` holding `mass` kg, J.
+fn kinetic<const D: usize>(b: &BlockState<D>, i: usize, mass: f64) -> f64 {
+    if mass <= 0.0 {
+        return 0.0;
+    }
+    let n = b.ncell();
+    (0..D)
+        .map(|d| 0.5 * b.mom[d * n + i] * b.mom[d * n + i] / mass)
+        .sum()
+}
+
+/// The first cell (on the ghosted low end along `d`) of each pencil of block `b` along `d`,
+/// one per interior transverse position, in a fixed order.
+fn pencil_starts<const D: usize>(b: &BlockState<D>, d: usize) -> impl Iterator<Item = IntVect<D>> {
+    let mut l = b.interior.lo();
+    l.0[d] = b.ghosted.lo().0[d];
+    let mut h = b.interior.hi();
+    h.0[d] = b.ghosted.lo().0[d] + 1;
+    IndexBox::new(l, h).cells()
+}
+
+/// What one block's sweep returns.
+struct BlockSweep<const D: usize> {
+    max_dv: f64,
+    fill: FillTally,
+    /// Fluxes through domain-boundary faces (true: the high side).
+    boundary: Vec<(bool, FaceFlux)>,
+    /// Fluxes through coarse–fine faces: the face (the cell on its high side), whether the
+    /// block lies on the face's high side, the flux.
+    coarse_fine: Vec<(IntVect<D>, bool, FaceFlux)>,
 }
 
 /// What the background fill's floor and caps changed in one block's sweep.
@@ -974,6 +1426,7 @@ impl FillTally {
 
 /// Copies the state arrays of `src` into `dst` (same layout), reusing `dst`'s storage.
 fn copy_state<const D: usize>(dst: &mut BlockState<D>, src: &BlockState<D>) {
+    dst.level = src.level;
     dst.interior = src.interior;
     dst.ghosted = src.ghosted;
     for (a, b) in [

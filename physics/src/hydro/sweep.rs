@@ -179,6 +179,9 @@ pub struct FaceFlux {
     pub mom_t: Vec<f64>,
     /// Work of the face pressure, J (p* u* A Δt).
     pub work: f64,
+    /// Advected history fields times mass, per material and field (`m × nextra + x`), in the
+    /// fields' units times kg.
+    pub extra: Vec<f64>,
 }
 
 /// Diagnostics of one sweep.
@@ -332,6 +335,7 @@ impl Pencil {
             mom_n: s.f_mom_n[k] + dt * a * s.pstar[k],
             mom_t: (0..self.ntrans).map(|t| s.f_mom_t[t * n + k]).collect(),
             work: dt * a * s.pstar[k] * s.ustar[k],
+            extra: (0..m * self.nextra).map(|q| s.f_extra[q * n + k]).collect(),
         }
     }
 }
