@@ -4,6 +4,9 @@
 
 pub mod geometry;
 pub mod index;
+pub mod tagging;
+pub mod transfer;
+pub mod tree;
 
 pub use geometry::{CoordSys, Geometry};
 pub use index::{IndexBox, IntVect};

@@ -190,3 +190,151 @@ fn refined_mesh_is_bitwise_identical_across_thread_counts() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// The refined leaves with the level-1 ring moved by one base block: the centre refined block
+/// set shifted to base blocks (0..=1, 1..=2), without the level-2 blocks.
+fn shifted_leaves() -> Vec<(u32, IntVect<2>)> {
+    let mut leaves = Vec::new();
+    let refined = |i: i64, j: i64| (0..=1).contains(&i) && (1..=2).contains(&j);
+    for j in 0..4 {
+        for i in 0..4 {
+            if refined(i, j) {
+                for cj in 0..2 {
+                    for ci in 0..2 {
+                        leaves.push((1, IntVect::new([2 * i + ci, 2 * j + cj])));
+                    }
+                }
+            } else {
+                leaves.push((0, IntVect::new([i, j])));
+            }
+        }
+    }
+    leaves
+}
+
+// Regridding carries the state conservatively: alternating between two meshes every 20
+// cycles (blocks refined, coarsened, and refined by two levels in one step) while the shock
+// and the interfaces move, per-material mass, momentum and total energy are conserved to 1e-12
+// relative (prolongation scales each extensive quantity by the cells' volume ratio, 1/4 here;
+// restriction sums).
+#[test]
+fn regrids_conserve_to_round_off() {
+    let mut lvl = three_material_refined_box();
+    let t0 = lvl.totals();
+    let meshes = [shifted_leaves(), refined_leaves()];
+    for k in 0..10 {
+        for _ in 0..20 {
+            lvl.advance(f64::INFINITY).unwrap();
+        }
+        lvl.regrid(&meshes[k % 2]).unwrap();
+    }
+    let t1 = lvl.totals();
+    let p_scale = t0.mass.iter().sum::<f64>() * 30.0;
+    for m in 0..3 {
+        let dm = (t1.mass[m] - t0.mass[m]).abs() / t0.mass[m];
+        println!("material {m}: mass {dm:.2e}");
+        assert!(dm < 1e-12, "mass of material {m}: {dm:e}");
+    }
+    for d in 0..2 {
+        let dp = (t1.momentum[d] - t0.momentum[d]).abs() / p_scale;
+        assert!(dp < 1e-12, "momentum {d}: {dp:e}");
+    }
+    let de = (t1.energy() - t0.energy()).abs() / t0.energy();
+    println!("energy {de:.2e} after 10 regrids");
+    assert!(de < 1e-12, "total energy: {de:e}");
+}
+
+// Refining every block and coarsening back returns every field bitwise (planar: the children
+// hold exact quarters, whose sum is exact).
+#[test]
+fn refine_then_coarsen_is_the_identity() {
+    let mut lvl = three_material_refined_box();
+    for _ in 0..10 {
+        lvl.advance(f64::INFINITY).unwrap();
+    }
+    let before = lvl.leaves();
+    let snapshot: Vec<Vec<u64>> = lvl
+        .blocks
+        .iter()
+        .map(|b| {
+            b.interior
+                .cells()
+                .flat_map(|c| {
+                    let i = b.index(c);
+                    let n = b.ncell();
+                    let mut v = Vec::new();
+                    for m in 0..3 {
+                        v.push(b.vol[m * n + i].to_bits());
+                        v.push(b.mass[m * n + i].to_bits());
+                        v.push(b.ie[m * n + i].to_bits());
+                    }
+                    for d in 0..2 {
+                        v.push(b.mom[d * n + i].to_bits());
+                    }
+                    v
+                })
+                .collect()
+        })
+        .collect();
+    let mut finer = Vec::new();
+    for &(l, j) in &before {
+        for cj in 0..2 {
+            for ci in 0..2 {
+                finer.push((l + 1, IntVect::new([2 * j.0[0] + ci, 2 * j.0[1] + cj])));
+            }
+        }
+    }
+    lvl.regrid(&finer).unwrap();
+    assert_eq!(lvl.blocks.len(), 4 * before.len());
+    lvl.regrid(&before).unwrap();
+    for (b, snap) in lvl.blocks.iter().zip(&snapshot) {
+        let now: Vec<u64> = b
+            .interior
+            .cells()
+            .flat_map(|c| {
+                let i = b.index(c);
+                let n = b.ncell();
+                let mut v = Vec::new();
+                for m in 0..3 {
+                    v.push(b.vol[m * n + i].to_bits());
+                    v.push(b.mass[m * n + i].to_bits());
+                    v.push(b.ie[m * n + i].to_bits());
+                }
+                for d in 0..2 {
+                    v.push(b.mom[d * n + i].to_bits());
+                }
+                v
+            })
+            .collect();
+        assert!(now == *snap, "block at level {} changed", b.level);
+    }
+}
+
+// A mesh that is not 2:1 balanced or does not cover the domain is refused with a message.
+#[test]
+fn unbalanced_or_incomplete_meshes_are_refused() {
+    let mut lvl = three_material_refined_box();
+    // A level-2 block next to a level-0 block: drop the level-1 ring around the level-2 blocks.
+    let mut bad: Vec<(u32, IntVect<2>)> = refined_leaves();
+    bad.retain(|&(l, _)| l == 0);
+    bad.push((0, IntVect::new([1, 1])));
+    bad.push((0, IntVect::new([2, 1])));
+    bad.push((0, IntVect::new([1, 2])));
+    for j in 4..6 {
+        for i in 4..6 {
+            bad.push((1, IntVect::new([i, j])));
+        }
+    }
+    for j in 6..8 {
+        for i in 6..8 {
+            bad.push((2, IntVect::new([i, j])));
+        }
+    }
+    let err = lvl.regrid(&bad).unwrap_err();
+    assert!(err.contains("cover") || err.contains("2:1"), "{err}");
+    let mut lvl = three_material_refined_box();
+    let mut short = refined_leaves();
+    short.pop();
+    let err = lvl.regrid(&short).unwrap_err();
+    assert!(err.contains("cover"), "{err}");
+}

@@ -488,6 +488,12 @@ impl<const D: usize> Level<D> {
                             q
                         }),
                     ] {
+                        // Across a periodic side the neighbour is the wrapped cell.
+                        let mut cell = cell;
+                        if let Boundary::Periodic = self.boundaries.lo[d] {
+                            let (l, h) = (lo.0[d], hi.0[d]);
+                            cell.0[d] = l + (cell.0[d] - l).rem_euclid(h - l);
+                        }
                         if domain.contains(cell) {
                             if let Some((_, rel)) = self.locate(level, cell) {
                                 if rel != 0 {
@@ -504,6 +510,196 @@ impl<const D: usize> Level<D> {
         }
         self.plan = plan;
         self.face_kinds = kinds_all;
+        Ok(())
+    }
+
+    /// The leaf blocks as (level, block index), in storage order.
+    pub fn leaves(&self) -> Vec<(u32, IntVect<D>)> {
+        let bs = self.block_shape;
+        self.blocks
+            .iter()
+            .map(|b| {
+                (
+                    b.level,
+                    IntVect::new(std::array::from_fn(|d| b.interior.lo().0[d] / bs.0[d])),
+                )
+            })
+            .collect()
+    }
+
+    /// Replaces the mesh by the leaf blocks `leaves` (as in [`Level::with_leaves`]), carrying
+    /// the state over conservatively. A block that was a leaf keeps its data; a block inside a
+    /// coarser old leaf takes that leaf's intensive state, piecewise constant (every extensive
+    /// quantity times the volume ratio of the cells, so volume fractions stay sharp and no new
+    /// mixed cell appears); a block whose 2^D children were old leaves takes their sums
+    /// (history fields mass-weighted). Per-material volume, mass, internal energy, momentum and
+    /// the history fields are conserved to round-off (exactly in planar geometry, where the
+    /// volume ratios are powers of two). A new block that is finer than an old leaf by more
+    /// than one level is filled from that leaf in one step; one coarser than old leaves by
+    /// more than one level is an error.
+    pub fn regrid(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
+        let nm = self.nmat();
+        let nx = self.nextra;
+        let bs = self.block_shape;
+        let covered: f64 = leaves
+            .iter()
+            .map(|&(l, _)| 0.5f64.powi((l as i32) * D as i32))
+            .sum();
+        let base_blocks =
+            self.geom.domain(0).num_cells() as f64 / bs.0.iter().product::<i64>() as f64;
+        if (covered - base_blocks).abs() > 1e-9 * base_blocks {
+            return Err(format!(
+                "the leaves cover {covered} base blocks of the domain's {base_blocks}"
+            ));
+        }
+        let old = std::mem::take(&mut self.blocks);
+        let old_owners = std::mem::take(&mut self.owners);
+        let geom = &self.geom;
+        let mut blocks = Vec::with_capacity(leaves.len());
+        let mut taken: Vec<Option<BlockState<D>>> = old.into_iter().map(Some).collect();
+        // Keys of new blocks that were leaves, to move their data rather than copy it.
+        let mut moved = vec![None; leaves.len()];
+        for (k, &(level, j)) in leaves.iter().enumerate() {
+            if let Some(&ob) = old_owners.get(&(level, j)) {
+                moved[k] = taken[ob].take();
+            }
+        }
+        let source = |ob: usize, taken: &[Option<BlockState<D>>]| -> Result<usize, String> {
+            if taken[ob].is_some() {
+                Ok(ob)
+            } else {
+                Err("an old leaf is used both as itself and as a source".into())
+            }
+        };
+        for (k, &(level, j)) in leaves.iter().enumerate() {
+            if let Some(b) = moved[k].take() {
+                blocks.push(b);
+                continue;
+            }
+            let lo = IntVect::new(std::array::from_fn(|d| j.0[d] * bs.0[d]));
+            let interior = IndexBox::new(lo, lo + bs);
+            let ghosted = interior.grow(NG as i64);
+            let n = ghosted.num_cells() as usize;
+            let mut nb = BlockState {
+                level,
+                interior,
+                ghosted,
+                mom: vec![0.0; D * n],
+                vol: vec![0.0; nm * n],
+                mass: vec![0.0; nm * n],
+                ie: vec![0.0; nm * n],
+                extra: vec![0.0; nm * nx * n],
+            };
+            // A coarser old leaf covering the block?
+            let mut parent = None;
+            for up in 1..=level {
+                let shift = 1i64 << up;
+                let pj = IntVect::new(std::array::from_fn(|d| j.0[d].div_euclid(shift)));
+                if let Some(&ob) = old_owners.get(&(level - up, pj)) {
+                    parent = Some((source(ob, &taken)?, up));
+                    break;
+                }
+            }
+            if let Some((ob, up)) = parent {
+                let Some(src) = taken[ob].as_ref() else {
+                    return Err("regrid source missing".into());
+                };
+                let ratio_of = 1i64 << up;
+                let ns = src.ncell();
+                for c in interior.cells() {
+                    let cc = IntVect::new(std::array::from_fn(|d| c.0[d].div_euclid(ratio_of)));
+                    let (i, si) = (nb.index(c), src.index(cc));
+                    let ratio =
+                        geom.cell_volume(level, c).abs() / geom.cell_volume(src.level, cc).abs();
+                    for d in 0..D {
+                        nb.mom[d * n + i] = src.mom[d * ns + si] * ratio;
+                    }
+                    for m in 0..nm {
+                        nb.vol[m * n + i] = src.vol[m * ns + si] * ratio;
+                        nb.mass[m * n + i] = src.mass[m * ns + si] * ratio;
+                        nb.ie[m * n + i] = src.ie[m * ns + si] * ratio;
+                    }
+                    for q in 0..nm * nx {
+                        nb.extra[q * n + i] = src.extra[q * ns + si];
+                    }
+                }
+                blocks.push(nb);
+                continue;
+            }
+            // Otherwise its children must have been leaves.
+            let kids = IndexBox::new(j.refine(2), j.refine(2) + IntVect::splat(2));
+            let mut found = Vec::with_capacity(1 << D);
+            for kj in kids.cells() {
+                match old_owners.get(&(level + 1, kj)) {
+                    Some(&ob) => found.push(source(ob, &taken)?),
+                    None => {
+                        return Err(format!(
+                            "block {:?} of level {level} is neither an old leaf, inside one, \
+                             nor the parent of old leaves",
+                            j.0
+                        ))
+                    }
+                }
+            }
+            for c in interior.cells() {
+                let i = nb.index(c);
+                let fine = IndexBox::new(c.refine(2), c.refine(2) + IntVect::splat(2));
+                // Masses first (the history fields are mass-weighted).
+                let mut ke_children = 0.0;
+                for f in fine.cells() {
+                    let Some(src) = found
+                        .iter()
+                        .filter_map(|&ob| taken[ob].as_ref())
+                        .find(|s| s.interior.contains(f))
+                    else {
+                        return Err("a child cell has no old leaf".into());
+                    };
+                    let (ns, si) = (src.ncell(), src.index(f));
+                    let m_f: f64 = (0..nm).map(|m| src.mass[m * ns + si]).sum();
+                    ke_children += kinetic(src, si, m_f);
+                    for d in 0..D {
+                        nb.mom[d * n + i] += src.mom[d * ns + si];
+                    }
+                    for m in 0..nm {
+                        nb.vol[m * n + i] += src.vol[m * ns + si];
+                        nb.mass[m * n + i] += src.mass[m * ns + si];
+                        nb.ie[m * n + i] += src.ie[m * ns + si];
+                        for x in 0..nx {
+                            let q = m * nx + x;
+                            nb.extra[q * n + i] += src.mass[m * ns + si] * src.extra[q * ns + si];
+                        }
+                    }
+                }
+                // The kinetic energy the summed momentum no longer holds (Σ½p²/m is convex)
+                // stays as heat, as in the remap, so total energy is kept.
+                let mass: f64 = (0..nm).map(|m| nb.mass[m * n + i]).sum();
+                let heat = ke_children - kinetic(&nb, i, mass);
+                let v = geom.cell_volume(level, c).abs();
+                deposit_heat(
+                    &mut nb,
+                    &self.materials,
+                    self.config.sweep.passive_fraction * v,
+                    i,
+                    heat,
+                );
+                for m in 0..nm {
+                    let mt = nb.mass[m * n + i];
+                    for x in 0..nx {
+                        let q = m * nx + x;
+                        nb.extra[q * n + i] = if mt > 0.0 {
+                            nb.extra[q * n + i] / mt
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+            }
+            blocks.push(nb);
+        }
+        self.blocks = blocks;
+        self.spare.clear();
+        self.build_plan()?;
+        self.fill_ghosts();
         Ok(())
     }
 
@@ -1141,17 +1337,23 @@ impl<const D: usize> Level<D> {
                         }
                         // Fluxes through coarse–fine faces, keyed by the face (the cell on its
                         // high side) and whether this block lies on the face's high side.
+                        // A face on a periodic side is keyed by its image on the low side.
                         let flags = kinds.get(p_i).copied().unwrap_or(0);
                         if flags & 1 != 0 {
                             let mut f = start;
                             f.0[d] = b.interior.lo().0[d];
-                            out.coarse_fine.push((f, true, pc.face_flux(NG, dt)));
+                            out.coarse_fine.push((f, f, true, pc.face_flux(NG, dt)));
                         }
                         if flags & 2 != 0 {
                             let mut f = start;
                             f.0[d] = b.interior.hi().0[d];
-                            out.coarse_fine
-                                .push((f, false, pc.face_flux(n_along - NG, dt)));
+                            let mut cell = f;
+                            cell.0[d] -= 1;
+                            if f.0[d] == domain.hi().0[d] {
+                                f.0[d] = domain.lo().0[d];
+                            }
+                            let flux = pc.face_flux(n_along - NG, dt);
+                            out.coarse_fine.push((f, cell, false, flux));
                         }
                         // Scatter the interior.
                         for i in NG..n_along - NG {
@@ -1192,8 +1394,8 @@ impl<const D: usize> Level<D> {
             for (hi, f) in r.boundary {
                 budget.add_face(d, hi, &f);
             }
-            for (face, high_side, f) in r.coarse_fine {
-                coarse_fine.push((bi, face, high_side, f));
+            for (face, cell, high_side, f) in r.coarse_fine {
+                coarse_fine.push((bi, face, cell, high_side, f));
             }
         }
         if !coarse_fine.is_empty() {
@@ -1213,17 +1415,17 @@ impl<const D: usize> Level<D> {
     fn correct_coarse_fine(
         &mut self,
         d: usize,
-        records: Vec<(usize, IntVect<D>, bool, FaceFlux)>,
+        records: Vec<(usize, IntVect<D>, IntVect<D>, bool, FaceFlux)>,
     ) -> Result<(), StepError> {
         let nm = self.nmat();
         let nx = self.nextra;
         // Fine faces, by (level, face).
         let mut fine: HashMap<(u32, IntVect<D>), usize> = HashMap::new();
-        for (k, (bi, face, _, _)) in records.iter().enumerate() {
+        for (k, (bi, face, _, _, _)) in records.iter().enumerate() {
             fine.insert((self.blocks[*bi].level, *face), k);
         }
         let passive = self.config.sweep.passive_fraction;
-        for (bi, face, high_side, fc) in &records {
+        for (bi, face, cell, high_side, fc) in &records {
             let level = self.blocks[*bi].level;
             // Is this block the coarse side? Then the faces one level finer exist.
             let first_fine = face.refine(2);
@@ -1252,7 +1454,7 @@ impl<const D: usize> Level<D> {
                         detail: "a coarse–fine face has no fine flux (unbalanced mesh)".into(),
                     });
                 };
-                let ff = &records[k].3;
+                let ff = &records[k].4;
                 for m in 0..nm {
                     sum.vol[m] += ff.vol[m];
                     sum.mass[m] += ff.mass[m];
@@ -1270,13 +1472,7 @@ impl<const D: usize> Level<D> {
             }
             // The coarse cell next to the face and the sign of the correction: a cell on the
             // face's low side lost the face flux, one on its high side gained it.
-            let (cell, s) = if *high_side {
-                (*face, 1.0)
-            } else {
-                let mut c = *face;
-                c.0[d] -= 1;
-                (c, -1.0)
-            };
+            let (cell, s) = (*cell, if *high_side { 1.0 } else { -1.0 });
             let delta = |coarse: f64, fine: f64| s * (fine - coarse);
             let geom_v = self.geom.cell_volume(level, cell).abs();
             let mats = &self.materials;
@@ -1341,26 +1537,7 @@ impl<const D: usize> Level<D> {
             // Total energy changes by e_delta: the heat is what the kinetic energy and the
             // internal-energy fluxes did not take.
             let heat = e_delta - (ke1 - ke0) - ie_applied;
-            let host = |m: usize| {
-                !mats[m].background
-                    && b.vol[m * n + i] > passive * geom_v
-                    && b.mass[m * n + i] > 0.0
-            };
-            let host_mass: f64 = (0..nm)
-                .filter(|&m| host(m))
-                .map(|m| b.mass[m * n + i])
-                .sum();
-            if host_mass > 0.0 {
-                for m in 0..nm {
-                    if host(m) {
-                        b.ie[m * n + i] += heat * b.mass[m * n + i] / host_mass;
-                    }
-                }
-            } else if mass1 > 0.0 {
-                for m in 0..nm {
-                    b.ie[m * n + i] += heat * b.mass[m * n + i] / mass1;
-                }
-            }
+            deposit_heat(b, mats, passive * geom_v, i, heat);
             let vsum: f64 = (0..nm).map(|m| b.vol[m * n + i].max(0.0)).sum();
             for m in 0..nm {
                 let k = m * n + i;
@@ -1372,6 +1549,41 @@ impl<const D: usize> Level<D> {
             }
         }
         Ok(())
+    }
+}
+
+/// Adds `heat` (J) to the internal energies of cell `i` of `b` by mass: among the materials
+/// other than the background fill that hold more than `v_passive` (m³) of the cell when there
+/// are any, otherwise among all (the rule of the sweep, decision note 0010).
+fn deposit_heat<const D: usize>(
+    b: &mut BlockState<D>,
+    mats: &[MaterialModel],
+    v_passive: f64,
+    i: usize,
+    heat: f64,
+) {
+    let n = b.ncell();
+    let nm = mats.len();
+    let host = |b: &BlockState<D>, m: usize| {
+        !mats[m].background && b.vol[m * n + i] > v_passive && b.mass[m * n + i] > 0.0
+    };
+    let host_mass: f64 = (0..nm)
+        .filter(|&m| host(b, m))
+        .map(|m| b.mass[m * n + i])
+        .sum();
+    if host_mass > 0.0 {
+        for m in 0..nm {
+            if host(b, m) {
+                b.ie[m * n + i] += heat * b.mass[m * n + i] / host_mass;
+            }
+        }
+        return;
+    }
+    let mass: f64 = (0..nm).map(|m| b.mass[m * n + i]).sum();
+    if mass > 0.0 {
+        for m in 0..nm {
+            b.ie[m * n + i] += heat * b.mass[m * n + i] / mass;
+        }
     }
 }
 
@@ -1402,9 +1614,10 @@ struct BlockSweep<const D: usize> {
     fill: FillTally,
     /// Fluxes through domain-boundary faces (true: the high side).
     boundary: Vec<(bool, FaceFlux)>,
-    /// Fluxes through coarse–fine faces: the face (the cell on its high side), whether the
-    /// block lies on the face's high side, the flux.
-    coarse_fine: Vec<(IntVect<D>, bool, FaceFlux)>,
+    /// Fluxes through coarse–fine faces: the face (the cell on its high side, wrapped to the
+    /// low side across a periodic boundary), the block's cell next to it, whether the block
+    /// lies on the face's high side, the flux.
+    coarse_fine: Vec<(IntVect<D>, IntVect<D>, bool, FaceFlux)>,
 }
 
 /// What the background fill's floor and caps changed in one block's sweep.
