@@ -27,7 +27,7 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a deck file (single-level hydro; AMR arrives later). Writes the resolved deck,
+    /// Run a deck file (uniform or adaptive mesh, `[amr]`). Writes the resolved deck,
     /// history.csv, summary.json and fields.png to the output directory. Built-in benchmark
     /// cases by name (see `didymos cases`) are not available yet.
     Run {

@@ -8,7 +8,8 @@ use didymos_io::atomic::write_bytes;
 use didymos_io::deck::{BoundarySide, Deck, Region};
 use didymos_physics::eos::Eos;
 use didymos_physics::hydro::{
-    Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel, SweepParams, Totals,
+    Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel,
+    SweepParams, Totals,
 };
 use didymos_physics::state;
 use std::fmt::Write as _;
@@ -26,8 +27,10 @@ pub struct RunSummary {
     pub time: f64,
     /// Cycles taken.
     pub cycles: u64,
-    /// Cells on the level.
+    /// Cells of the mesh at the end.
     pub cells: u64,
+    /// Cells per refinement level at the end (one entry without refinement).
+    pub cells_per_level: Vec<u64>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Cell updates (cells × cycles) per second per rayon thread.
@@ -200,25 +203,56 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     let extra = state::extra_fields(D, axisym);
     let mut lvl = Level::<D>::new(geom, block, models, boundaries, config, extra.len())
         .map_err(|e| CommandError::Input(format!("mesh: {e}")))?;
-    // Dense materials: distension 1 everywhere (the porosity slot of every material).
-    let di = state::distension_index(D, axisym);
-    let nm = lvl.nmat();
-    let nx = lvl.nextra;
-    for b in &mut lvl.blocks {
-        let n = b.ncell();
-        for m in 0..nm {
-            b.extra[(m * nx + di) * n..(m * nx + di + 1) * n].fill(1.0);
-        }
-    }
-
-    {
+    // The initial state: zero, distension 1 in every material's slot (dense materials), then
+    // the regions in deck order. Redone on each initial refinement so that the geometry is
+    // painted at the finest resolution it gets.
+    let initialise = |lvl: &mut Level<D>| -> Result<(), CommandError> {
         let _span = tracing::info_span!("initialise").entered();
+        let di = state::distension_index(D, axisym);
+        let nm = lvl.nmat();
+        let nx = lvl.nextra;
+        for b in &mut lvl.blocks {
+            let n = b.ncell();
+            for v in [&mut b.mom, &mut b.vol, &mut b.mass, &mut b.ie, &mut b.extra] {
+                v.fill(0.0);
+            }
+            for m in 0..nm {
+                b.extra[(m * nx + di) * n..(m * nx + di + 1) * n].fill(1.0);
+            }
+        }
         for (k, r) in deck.regions.iter().enumerate() {
-            paint_region(&mut lvl, r, index_of(&r.material)?, axisym)
+            paint_region(lvl, r, index_of(&r.material)?, axisym)
                 .map_err(|e| CommandError::Input(format!("regions[{k}]: {e}")))?;
         }
-    }
-    lvl.fill_ghosts();
+        lvl.fill_ghosts();
+        Ok(())
+    };
+    initialise(&mut lvl)?;
+    let a = &deck.amr;
+    let mut adaptor = if a.max_level > 0 {
+        let mut refine_materials = Vec::new();
+        for name in &a.refine_materials {
+            refine_materials.push(index_of(name)?);
+        }
+        let config = AmrConfig {
+            max_level: a.max_level,
+            regrid_interval: a.regrid_interval,
+            buffer: a.buffer as usize,
+            refine_materials,
+            interfaces: a.interfaces,
+            lohner: (a.lohner_refine < 1.0).then_some((a.lohner_refine, a.lohner_derefine)),
+        };
+        let mut ad = Adaptor::new(&mut lvl, config).map_err(input("amr"))?;
+        for _ in 0..a.max_level {
+            if !ad.adapt(&mut lvl).map_err(input("amr"))? {
+                break;
+            }
+            initialise(&mut lvl)?;
+        }
+        Some(ad)
+    } else {
+        None
+    };
 
     // Output directory.
     let dir = out
@@ -247,6 +281,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     history_row(&mut history, &lvl, &t0, &t0, 0.0);
     let mut next_history = history_dt;
     let mut last_log = Instant::now();
+    let mut cell_updates = 0.0f64;
     let _run_span = tracing::info_span!("run", name = %deck.run.name).entered();
     while lvl.time < t_end {
         let dt = match lvl.advance(t_end) {
@@ -264,6 +299,19 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
                 )));
             }
         };
+        cell_updates += lvl
+            .blocks
+            .iter()
+            .map(|b| b.interior.num_cells())
+            .sum::<u64>() as f64;
+        if let Some(ad) = adaptor.as_mut() {
+            if lvl.cycle % ad.config().regrid_interval == 0 {
+                let _span = tracing::debug_span!("regrid").entered();
+                ad.adapt(&mut lvl).map_err(|e| {
+                    CommandError::Failed(format!("regrid at cycle {}: {e}", lvl.cycle))
+                })?;
+            }
+        }
         if lvl.time >= next_history * (1.0 - 1e-12) || lvl.time >= t_end {
             let t = lvl.totals();
             history_row(&mut history, &lvl, &t0, &t, dt);
@@ -306,11 +354,10 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         directory: dir.display().to_string(),
         time: lvl.time,
         cycles: lvl.cycle,
-        cells: ncells,
+        cells: lvl.blocks.iter().map(|b| b.interior.num_cells()).sum(),
+        cells_per_level: cells_per_level(&lvl),
         wall_seconds: wall,
-        cell_updates_per_second_per_core: (ncells as f64 * lvl.cycle as f64)
-            / wall.max(1e-9)
-            / threads as f64,
+        cell_updates_per_second_per_core: cell_updates / wall.max(1e-9) / threads as f64,
         threads,
         mass_error,
         energy_error,
@@ -321,6 +368,19 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
     Ok(summary)
+}
+
+/// Cells per refinement level of the mesh.
+fn cells_per_level<const D: usize>(lvl: &Level<D>) -> Vec<u64> {
+    let mut out = Vec::new();
+    for b in &lvl.blocks {
+        let l = b.level as usize;
+        if out.len() <= l {
+            out.resize(l + 1, 0);
+        }
+        out[l] += b.interior.num_cells();
+    }
+    out
 }
 
 fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>) {

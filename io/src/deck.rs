@@ -38,8 +38,8 @@ mod path;
 mod sections;
 
 pub use sections::{
-    BoundarySide, BoundarySpec, HydroSpec, InflowSpec, Mesh, OutputSpec, Region, DEFAULT_BLOCK,
-    DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
+    AmrSpec, BoundarySide, BoundarySpec, HydroSpec, InflowSpec, Mesh, OutputSpec, Region,
+    DEFAULT_BLOCK, DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
 };
 
 use didymos_physics::eos::{EosSpec, ParamError};
@@ -82,6 +82,8 @@ pub struct Deck {
     pub regions: Vec<Region>,
     /// `[output]`: where and how often the run writes.
     pub output: OutputSpec,
+    /// `[amr]`: adaptive refinement (none by default).
+    pub amr: AmrSpec,
 }
 
 /// The `[run]` section.
@@ -676,6 +678,7 @@ fn resolve(ctx: &Context<'_>, input: DeckInput) -> Result<Deck, DeckError> {
         }
     }
     let output = sections::output(ctx, input.output, &run)?;
+    let amr = sections::amr(ctx, input.amr, &materials)?;
 
     Ok(Deck {
         version: DECK_VERSION,
@@ -686,6 +689,7 @@ fn resolve(ctx: &Context<'_>, input: DeckInput) -> Result<Deck, DeckError> {
         materials,
         regions,
         output,
+        amr,
     })
 }
 

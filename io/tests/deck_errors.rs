@@ -64,17 +64,17 @@ fn toml_syntax_error() {
 
 #[test]
 fn unknown_key_top_level() {
-    // Line 3, `amr` inside the brackets: column 2 (a section of a later release).
-    let e = error("version = 1\n\n[amr]\nmax_level = 4\n");
+    // Line 3, `crater` inside the brackets: column 2 (a section of a later release).
+    let e = error("version = 1\n\n[crater]\nthreshold = 0.5\n");
     check(
         &e,
         DeckErrorKind::UnknownKey,
         (3, 2),
-        Some("amr"),
+        Some("crater"),
         &[
-            "unknown key `amr`",
+            "unknown key `crater`",
             "expected one of `version`, `run`, `mesh`, `boundaries`, `hydro`, `materials`, \
-             `regions`, `output`",
+             `regions`, `output`, `amr`",
         ],
     );
     // A misspelt top-level value key, line 2 column 1.

@@ -143,11 +143,18 @@ fn unknown_override_paths_are_rejected() {
         &["unknown key `endtime`", "`end_time`"],
     );
     check_set(
-        &error(&["amr.max_level=4"]),
+        &error(&["crater.threshold=0.5"]),
         DeckErrorKind::UnknownKey,
-        "amr.max_level=4",
-        Some("amr"),
-        &["unknown key `amr`", "`materials`", "`mesh`"],
+        "crater.threshold=0.5",
+        Some("crater"),
+        &["unknown key `crater`", "`materials`", "`mesh`", "`amr`"],
+    );
+    check_set(
+        &error(&["amr.maxlevel=4"]),
+        DeckErrorKind::UnknownKey,
+        "amr.maxlevel=4",
+        Some("amr.maxlevel"),
+        &["unknown key `maxlevel`", "`max_level`"],
     );
     check_set(
         &error(&["materials.0.strength.yeild_stress=1 GPa"]),

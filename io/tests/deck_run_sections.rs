@@ -1011,8 +1011,9 @@ fn hydro_output_and_material_errors() {
     let section = |header: &str, line: &str| deck(&[MESH2, GAS_REGION, header, line]);
     let hydro = |line: &str| section("[hydro]\n", line);
     let output = |line: &str| section("[output]\n", line);
+    let amr = |line: &str| section("[amr]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 12] = [
+    let cases: [(String, K, u32, &str, &str); 15] = [
         (hydro("cfl = 1.0\n"), K::Unphysical, 7, "hydro.cfl", "expected a Courant number in (0, 1), got 1"),
         (hydro("max_volume_change = 1.5\n"), K::Unphysical, 21, "hydro.max_volume_change", "in (0, 1), got 1.5"),
         (hydro("dt_growth = 0.9\n"), K::Unphysical, 13, "hydro.dt_growth", "growth factor ≥ 1, got 0.9"),
@@ -1022,6 +1023,9 @@ fn hydro_output_and_material_errors() {
         (hydro("fill_speed_cap = \"5 km\"\n"), K::WrongUnit, 18, "hydro.fill_speed_cap", "a velocity is expected"),
         (hydro("closure = \"equal_stress\"\n"), K::UnknownVariant, 11, "hydro.closure", "unknown value `equal_stress`, expected one of `equal_strain`, `compressibility`, `pressure_equilibrium`"),
         (hydro("cfl = \"0.4 s\"\n"), K::WrongUnit, 7, "hydro.cfl", "a dimensionless number is expected"),
+        (amr("max_level = 9\n"), K::Unphysical, 13, "amr.max_level", "expected an integer from 0 to 6, got 9"),
+        (amr("refine_materials = [\"rock\"]\n"), K::UnknownMaterial, 21, "amr.refine_materials[0]", "no material named `rock`"),
+        (amr("lohner_derefine = 0.9\n"), K::Unphysical, 19, "amr.lohner_derefine", "expected a threshold in [0, lohner_refine = 0.8], got 0.9"),
         (output("history_interval = \"-1 us\"\n"), K::Unphysical, 20, "output.history_interval", "expected an interval > 0, got -0.000001 s (from \"-1 us\")"),
         (output("plot_interval = \"5 m\"\n"), K::WrongUnit, 17, "output.plot_interval", "a time is expected"),
         (output("directory = \"\"\n"), K::WrongType, 13, "output.directory", "expected a non-empty directory name"),

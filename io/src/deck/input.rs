@@ -49,6 +49,28 @@ pub(crate) struct DeckInput {
     pub(crate) regions: Vec<RegionInput>,
     #[serde(default)]
     pub(crate) output: OutputInput,
+    #[serde(default)]
+    pub(crate) amr: AmrInput,
+}
+
+/// `[amr]` as written.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AmrInput {
+    #[serde(default)]
+    pub(crate) max_level: Option<i64>,
+    #[serde(default)]
+    pub(crate) regrid_interval: Option<i64>,
+    #[serde(default)]
+    pub(crate) buffer: Option<i64>,
+    #[serde(default)]
+    pub(crate) refine_materials: Option<Vec<String>>,
+    #[serde(default)]
+    pub(crate) interfaces: Option<bool>,
+    #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
+    pub(crate) lohner_refine: Option<f64>,
+    #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
+    pub(crate) lohner_derefine: Option<f64>,
 }
 
 /// `[run]` as written.

@@ -6,8 +6,8 @@
 //! those of deserialisation (see the parent module).
 
 use super::input::{
-    BoundariesInput, HydroInput, InflowInput, MeshInput, OutputInput, RawQuantity, RegionInput,
-    SideInput,
+    AmrInput, BoundariesInput, HydroInput, InflowInput, MeshInput, OutputInput, RawQuantity,
+    RegionInput, SideInput,
 };
 use super::locate::Anchor;
 use super::path::KeyPath;
@@ -1173,4 +1173,105 @@ mod tests {
         assert_eq!(split_number(" 7 "), Some((7.0, "")));
         assert_eq!(split_number("MJ"), None);
     }
+}
+
+/// The `[amr]` section: adaptive refinement of the block mesh. Absent: no refinement.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AmrSpec {
+    /// Levels above the base mesh, 0 to 6 (0: a uniform mesh); default 0. The finest cell is
+    /// the base cell over 2^max_level.
+    pub max_level: u32,
+    /// Cycles between regrids, ≥ 1; default 4.
+    pub regrid_interval: u64,
+    /// Cells by which tags are widened, 0 to 3; default 2.
+    pub buffer: u32,
+    /// Materials whose presence refines (default: none).
+    pub refine_materials: Vec<String>,
+    /// Refine at material interfaces; default true.
+    pub interfaces: bool,
+    /// Löhner estimator threshold on density and pressure above which a cell refines, in
+    /// (0, 1]; default 0.8 (1 turns the shock criterion off).
+    pub lohner_refine: f64,
+    /// Löhner threshold below which a cell may coarsen, in [0, lohner_refine]; default 0.2.
+    pub lohner_derefine: f64,
+}
+
+impl Default for AmrSpec {
+    fn default() -> Self {
+        Self {
+            max_level: 0,
+            regrid_interval: 4,
+            buffer: 2,
+            refine_materials: Vec::new(),
+            interfaces: true,
+            lohner_refine: 0.8,
+            lohner_derefine: 0.2,
+        }
+    }
+}
+
+/// Reads and checks `[amr]`.
+pub(super) fn amr(
+    ctx: &Context<'_>,
+    a: AmrInput,
+    materials: &[Material],
+) -> Result<AmrSpec, DeckError> {
+    let d = AmrSpec::default();
+    let base = KeyPath::root().key("amr");
+    let int = |key: &str, v: Option<i64>, lo: i64, hi: i64, default: i64| {
+        let v = v.unwrap_or(default);
+        if v < lo || v > hi {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key(key),
+                format!("expected an integer from {lo} to {hi}, got {v}"),
+            ));
+        }
+        Ok(v)
+    };
+    let max_level = int("max_level", a.max_level, 0, 6, d.max_level as i64)? as u32;
+    let regrid_interval = int(
+        "regrid_interval",
+        a.regrid_interval,
+        1,
+        1_000_000,
+        d.regrid_interval as i64,
+    )? as u64;
+    let buffer = int("buffer", a.buffer, 0, 3, d.buffer as i64)? as u32;
+    let refine_materials = a.refine_materials.unwrap_or_default();
+    for (k, name) in refine_materials.iter().enumerate() {
+        if !materials.iter().any(|m| &m.name == name) {
+            let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+            return Err(ctx.value_error(
+                DeckErrorKind::UnknownMaterial,
+                &base.key("refine_materials").index(k),
+                format!("no material named `{name}`; the deck has {names:?}"),
+            ));
+        }
+    }
+    let lohner_refine = a.lohner_refine.unwrap_or(d.lohner_refine);
+    let lohner_derefine = a.lohner_derefine.unwrap_or(d.lohner_derefine);
+    if !(lohner_refine > 0.0 && lohner_refine <= 1.0) {
+        return Err(ctx.value_error(
+            DeckErrorKind::Unphysical,
+            &base.key("lohner_refine"),
+            format!("expected a threshold in (0, 1], got {lohner_refine}"),
+        ));
+    }
+    if !(lohner_derefine >= 0.0 && lohner_derefine <= lohner_refine) {
+        return Err(ctx.value_error(
+            DeckErrorKind::Unphysical,
+            &base.key("lohner_derefine"),
+            format!("expected a threshold in [0, lohner_refine = {lohner_refine}], got {lohner_derefine}"),
+        ));
+    }
+    Ok(AmrSpec {
+        max_level,
+        regrid_interval,
+        buffer,
+        refine_materials,
+        interfaces: a.interfaces.unwrap_or(d.interfaces),
+        lohner_refine,
+        lohner_derefine,
+    })
 }

@@ -513,6 +513,11 @@ impl<const D: usize> Level<D> {
         Ok(())
     }
 
+    /// Cells per block per axis.
+    pub fn block_shape(&self) -> IntVect<D> {
+        self.block_shape
+    }
+
     /// The leaf blocks as (level, block index), in storage order.
     pub fn leaves(&self) -> Vec<(u32, IntVect<D>)> {
         let bs = self.block_shape;
