@@ -22,23 +22,6 @@ fn level2(
     Level::new(geom, [16, 16], mats, bc, HydroConfig::default(), 0).unwrap()
 }
 
-fn disk(c: [f64; 2], r: f64) -> impl Fn([f64; 3], [f64; 3]) -> f64 + Sync {
-    // Sub-sampled fraction (8×8 points) of a disk, periodic images ignored (kept away from edges).
-    move |lo, hi| {
-        let mut k = 0;
-        for a in 0..8 {
-            for b in 0..8 {
-                let x = lo[0] + (a as f64 + 0.5) / 8.0 * (hi[0] - lo[0]);
-                let y = lo[1] + (b as f64 + 0.5) / 8.0 * (hi[1] - lo[1]);
-                if (x - c[0]).powi(2) + (y - c[1]).powi(2) < r * r {
-                    k += 1;
-                }
-            }
-        }
-        k as f64 / 64.0
-    }
-}
-
 /// A three-material periodic box: gas background, a dense stiffened-gas disk moving
 /// diagonally, and a high-pressure gas disk that launches a shock through the others.
 fn three_material_box(n: i64) -> Level<2> {

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{ideal_gas, stiffened};
+use common::{disk, ideal_gas, stiffened};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 
@@ -56,23 +56,6 @@ fn refined_box(mats: Vec<MaterialModel>) -> Level<2> {
         0,
     )
     .unwrap()
-}
-
-fn disk(c: [f64; 2], r: f64) -> impl Fn([f64; 3], [f64; 3]) -> f64 + Sync {
-    // Sub-sampled fraction (8 × 8 points) of a disk.
-    move |lo, hi| {
-        let mut k = 0;
-        for a in 0..8 {
-            for b in 0..8 {
-                let x = lo[0] + (a as f64 + 0.5) / 8.0 * (hi[0] - lo[0]);
-                let y = lo[1] + (b as f64 + 0.5) / 8.0 * (hi[1] - lo[1]);
-                if (x - c[0]).powi(2) + (y - c[1]).powi(2) < r * r {
-                    k += 1;
-                }
-            }
-        }
-        k as f64 / 64.0
-    }
 }
 
 /// The three-material periodic box of the single-level conservation test on the refined mesh:
@@ -253,29 +236,7 @@ fn refine_then_coarsen_is_the_identity() {
         lvl.advance(f64::INFINITY).unwrap();
     }
     let before = lvl.leaves();
-    let snapshot: Vec<Vec<u64>> = lvl
-        .blocks
-        .iter()
-        .map(|b| {
-            b.interior
-                .cells()
-                .flat_map(|c| {
-                    let i = b.index(c);
-                    let n = b.ncell();
-                    let mut v = Vec::new();
-                    for m in 0..3 {
-                        v.push(b.vol[m * n + i].to_bits());
-                        v.push(b.mass[m * n + i].to_bits());
-                        v.push(b.ie[m * n + i].to_bits());
-                    }
-                    for d in 0..2 {
-                        v.push(b.mom[d * n + i].to_bits());
-                    }
-                    v
-                })
-                .collect()
-        })
-        .collect();
+    let snapshot = cell_bits(&lvl);
     let mut finer = Vec::new();
     for &(l, j) in &before {
         for cj in 0..2 {
@@ -287,27 +248,24 @@ fn refine_then_coarsen_is_the_identity() {
     lvl.regrid(&finer).unwrap();
     assert_eq!(lvl.blocks.len(), 4 * before.len());
     lvl.regrid(&before).unwrap();
-    for (b, snap) in lvl.blocks.iter().zip(&snapshot) {
-        let now: Vec<u64> = b
-            .interior
-            .cells()
-            .flat_map(|c| {
-                let i = b.index(c);
-                let n = b.ncell();
-                let mut v = Vec::new();
-                for m in 0..3 {
-                    v.push(b.vol[m * n + i].to_bits());
-                    v.push(b.mass[m * n + i].to_bits());
-                    v.push(b.ie[m * n + i].to_bits());
-                }
-                for d in 0..2 {
-                    v.push(b.mom[d * n + i].to_bits());
-                }
-                v
-            })
-            .collect();
-        assert!(now == *snap, "block at level {} changed", b.level);
+    assert!(cell_bits(&lvl) == snapshot, "the fields changed");
+}
+
+/// The bits of every interior cell's volumes, masses, energies (three materials) and
+/// momenta, block by block.
+fn cell_bits(lvl: &Level<2>) -> Vec<u64> {
+    let mut v = Vec::new();
+    for b in &lvl.blocks {
+        let n = b.ncell();
+        for c in b.interior.cells() {
+            let i = b.index(c);
+            for m in 0..3 {
+                v.extend([b.vol[m * n + i], b.mass[m * n + i], b.ie[m * n + i]].map(f64::to_bits));
+            }
+            v.extend((0..2).map(|d| b.mom[d * n + i].to_bits()));
+        }
     }
+    v
 }
 
 // A mesh that is not 2:1 balanced or does not cover the domain is refused with a message.

@@ -105,3 +105,21 @@ pub fn profile(lvl: &Level<1>) -> Vec<(f64, f64, f64, f64, f64)> {
     }
     out
 }
+
+/// Volume fraction of a disk (centre `c`, radius `r`, m) in the cell [lo, hi], sub-sampled on
+/// 8 × 8 points; periodic images are ignored (set-ups keep disks away from the edges).
+pub fn disk(c: [f64; 2], r: f64) -> impl Fn([f64; 3], [f64; 3]) -> f64 + Sync {
+    move |lo, hi| {
+        let mut k = 0;
+        for a in 0..8 {
+            for b in 0..8 {
+                let x = lo[0] + (a as f64 + 0.5) / 8.0 * (hi[0] - lo[0]);
+                let y = lo[1] + (b as f64 + 0.5) / 8.0 * (hi[1] - lo[1]);
+                if (x - c[0]).powi(2) + (y - c[1]).powi(2) < r * r {
+                    k += 1;
+                }
+            }
+        }
+        k as f64 / 64.0
+    }
+}
