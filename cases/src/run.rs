@@ -9,7 +9,7 @@ use didymos_io::deck::{BoundarySide, Deck, Region};
 use didymos_physics::eos::Eos;
 use didymos_physics::hydro::{
     Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel,
-    SweepParams, Totals,
+    RegionShape, RegionSpec, SweepParams, TagField, Totals,
 };
 use didymos_physics::state;
 use std::fmt::Write as _;
@@ -241,6 +241,42 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             refine_materials,
             interfaces: a.interfaces,
             lohner: (a.lohner_refine < 1.0).then_some((a.lohner_refine, a.lohner_derefine)),
+            mixed_cells: a.mixed_cells,
+            fields: a
+                .fields
+                .iter()
+                .map(|f| {
+                    if f == "pressure" {
+                        TagField::Pressure
+                    } else {
+                        TagField::Density
+                    }
+                })
+                .collect(),
+            gradient: a.gradient_refine.zip(a.gradient_derefine),
+            regions: a
+                .regions
+                .iter()
+                .map(|r| RegionSpec {
+                    shape: match (&r.lo, &r.hi, &r.center, r.radius) {
+                        (Some(lo), Some(hi), _, _) => RegionShape::Box {
+                            lo: lo.clone(),
+                            hi: hi.clone(),
+                        },
+                        (_, _, Some(c), Some(radius)) => RegionShape::Ball {
+                            center: c.clone(),
+                            radius,
+                        },
+                        // The deck reader admits only the two forms.
+                        _ => RegionShape::Ball {
+                            center: vec![0.0; D],
+                            radius: 0.0,
+                        },
+                    },
+                    refine: r.kind == "refine",
+                    level: r.level,
+                })
+                .collect(),
         };
         let mut ad = Adaptor::new(&mut lvl, config).map_err(input("amr"))?;
         for _ in 0..a.max_level {

@@ -102,26 +102,20 @@ fn impact_runs_at_five_cells_per_radius() {
     );
 }
 
-/// The adaptive impact deck at half resolution (base 2.5 cells per projectile radius, one level
-/// above it) to 5 µs: the mesh refines (two levels present), and regrids every 4 cycles keep
-/// mass and energy closed to round-off with the outflow losses (the `run` helper asserts it).
+/// The adaptive impact deck (base 2.5 cells per projectile radius, two levels above it) to
+/// 5 µs: the mesh refines (three levels present), and regrids every 4 cycles keep mass and
+/// energy closed to round-off with the outflow losses (the `run` helper asserts it).
 #[test]
 fn adaptive_impact_refines_and_conserves() {
-    let s = run(
-        "impact-al-rz-amr.toml",
-        &[
-            "mesh.cells=[24, 32]",
-            "mesh.block=[8, 8]",
-            "run.end_time=5 us",
-        ],
-    );
-    assert_eq!(s.cells_per_level.len(), 2, "levels {:?}", s.cells_per_level);
-    assert!(s.cells_per_level[1] > 0, "levels {:?}", s.cells_per_level);
-    // The leaves tile the domain: the level-0 cells plus a quarter of the level-1 cells make
-    // the 24 × 32 = 768 base cells.
-    let fine_area = s.cells_per_level[1] as f64 / 4.0 + s.cells_per_level[0] as f64;
+    let s = run("impact-al-rz-amr.toml", &["run.end_time=5 us"]);
+    assert_eq!(s.cells_per_level.len(), 3, "levels {:?}", s.cells_per_level);
+    assert!(s.cells_per_level[2] > 0, "levels {:?}", s.cells_per_level);
+    // The leaves tile the domain: the level-0 cells plus a quarter of the level-1 cells plus a
+    // sixteenth of the level-2 cells make the 24 × 32 = 768 base cells.
+    let c = &s.cells_per_level;
+    let base_area = c[0] as f64 + c[1] as f64 / 4.0 + c[2] as f64 / 16.0;
     assert!(
-        (fine_area - 768.0).abs() < 1e-9,
+        (base_area - 768.0).abs() < 1e-9,
         "cells {:?}",
         s.cells_per_level
     );

@@ -38,8 +38,8 @@ mod path;
 mod sections;
 
 pub use sections::{
-    AmrSpec, BoundarySide, BoundarySpec, HydroSpec, InflowSpec, Mesh, OutputSpec, Region,
-    DEFAULT_BLOCK, DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
+    AmrRegion, AmrSpec, BoundarySide, BoundarySpec, HydroSpec, InflowSpec, Mesh, OutputSpec,
+    Region, DEFAULT_BLOCK, DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
 };
 
 use didymos_physics::eos::{EosSpec, ParamError};

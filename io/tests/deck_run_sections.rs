@@ -1013,7 +1013,7 @@ fn hydro_output_and_material_errors() {
     let output = |line: &str| section("[output]\n", line);
     let amr = |line: &str| section("[amr]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 15] = [
+    let cases: [(String, K, u32, &str, &str); 20] = [
         (hydro("cfl = 1.0\n"), K::Unphysical, 7, "hydro.cfl", "expected a Courant number in (0, 1), got 1"),
         (hydro("max_volume_change = 1.5\n"), K::Unphysical, 21, "hydro.max_volume_change", "in (0, 1), got 1.5"),
         (hydro("dt_growth = 0.9\n"), K::Unphysical, 13, "hydro.dt_growth", "growth factor ≥ 1, got 0.9"),
@@ -1026,6 +1026,11 @@ fn hydro_output_and_material_errors() {
         (amr("max_level = 9\n"), K::Unphysical, 13, "amr.max_level", "expected an integer from 0 to 6, got 9"),
         (amr("refine_materials = [\"rock\"]\n"), K::UnknownMaterial, 21, "amr.refine_materials[0]", "no material named `rock`"),
         (amr("lohner_derefine = 0.9\n"), K::Unphysical, 19, "amr.lohner_derefine", "expected a threshold in [0, lohner_refine = 0.8], got 0.9"),
+        (amr("fields = [\"velocity\"]\n"), K::Unphysical, 11, "amr.fields[0]", "expected \"density\" or \"pressure\", got \"velocity\""),
+        (amr("gradient_derefine = 0.1\n"), K::Unphysical, 21, "amr.gradient_derefine", "gradient_derefine needs gradient_refine"),
+        (amr("regions = [{ kind = \"grow\", level = 1, center = [0, 0], radius = \"1 cm\" }]\nmax_level = 2\n"), K::Unphysical, 21, "amr.regions[0].kind", "expected \"refine\" or \"limit\", got \"grow\""),
+        (amr("regions = [{ kind = \"refine\", level = 3, center = [0, 0], radius = \"1 cm\" }]\nmax_level = 2\n"), K::Unphysical, 39, "amr.regions[0].level", "expected a level from 0 to max_level = 2, got 3"),
+        (amr("regions = [{ kind = \"refine\", level = 1, center = [0, 0] }]\nmax_level = 2\n"), K::Unphysical, 12, "amr.regions[0]", "expected a box (`lo` and `hi`) or a ball (`center` and `radius`)"),
         (output("history_interval = \"-1 us\"\n"), K::Unphysical, 20, "output.history_interval", "expected an interval > 0, got -0.000001 s (from \"-1 us\")"),
         (output("plot_interval = \"5 m\"\n"), K::WrongUnit, 17, "output.plot_interval", "a time is expected"),
         (output("directory = \"\"\n"), K::WrongType, 13, "output.directory", "expected a non-empty directory name"),

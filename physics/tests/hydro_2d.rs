@@ -270,48 +270,6 @@ fn noh_level(coord: CoordSys, sym: Sym, n: i64) -> Level<2> {
     lvl
 }
 
-/// Shock radius of a radially symmetric run: in each of 12 angular sectors, the first radius
-/// beyond `band.0 · r_ref` where the density (sorted by radius) drops through `threshold`,
-/// linearly interpolated; averaged over the sectors. Also the mean density of cells with r in
-/// [lo, hi]·`r_ref`.
-fn shock_radius(lvl: &Level<2>, threshold: f64, r_ref: f64, band: (f64, f64)) -> (f64, f64) {
-    let (radii, rho) = sector_radii(lvl, threshold, r_ref, band);
-    (radii.iter().sum::<f64>() / radii.len() as f64, rho)
-}
-
-/// The 12 sector radii of [`shock_radius`] and the band density.
-fn sector_radii(lvl: &Level<2>, threshold: f64, r_ref: f64, band: (f64, f64)) -> (Vec<f64>, f64) {
-    let mut sectors: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 12];
-    let mut band_rho = Vec::new();
-    for b in &lvl.blocks {
-        for c in b.interior.cells() {
-            let i = b.index(c);
-            let x = lvl.geom.cell_center(0, c);
-            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
-            let (rho, _, _) = cell_state(lvl, b, i);
-            let s = ((x[1].atan2(x[0]) / std::f64::consts::FRAC_PI_2) * 12.0) as usize;
-            sectors[s.min(11)].push((r, rho));
-            if r > band.0 * r_ref && r < band.1 * r_ref {
-                band_rho.push(rho);
-            }
-        }
-    }
-    let mut radii = Vec::with_capacity(12);
-    for sec in &mut sectors {
-        sec.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // First downward crossing outside the inner part of the shocked region.
-        let mut r_s = 0.0;
-        for w in sec.windows(2) {
-            if w[0].0 > band.0 * r_ref && w[0].1 >= threshold && w[1].1 < threshold {
-                r_s = w[0].0 + (w[0].1 - threshold) / (w[0].1 - w[1].1) * (w[1].0 - w[0].0);
-                break;
-            }
-        }
-        radii.push(r_s);
-    }
-    (radii, band_rho.iter().sum::<f64>() / band_rho.len() as f64)
-}
-
 // Noh (1987), γ = 5/3, t = 1.0: cylindrical (2-D planar quadrant) post-shock density 16 and
 // spherical (r–z quadrant) 64 within 5 % in the band 0.4–0.8 r_s, away from the wall-heating
 // zone at the origin; shock radius u0 (γ − 1)/2 · t = 1/3 within 2 % (the sector mean of the

@@ -227,8 +227,12 @@ fn regrids_conserve_to_round_off() {
     assert!(de < 1e-12, "total energy: {de:e}");
 }
 
-// Refining every block and coarsening back returns every field bitwise (planar: the children
-// hold exact quarters, whose sum is exact).
+// Refining every block and coarsening back returns every field: bitwise in cells prolonged
+// piecewise constant (mixed cells and those next to an interface: the children hold exact
+// quarters, whose sum is exact), and to round-off in pure cells, prolonged linearly: the
+// reconstruction is conservative, and the kinetic energy its velocity slopes add is taken
+// from the internal energy and returned by the coarsening's kinetic-energy defect. Bound:
+// 1e-13 of each quantity's largest magnitude on the mesh (a few hundred ulp).
 #[test]
 fn refine_then_coarsen_is_the_identity() {
     let mut lvl = three_material_refined_box();
@@ -236,7 +240,7 @@ fn refine_then_coarsen_is_the_identity() {
         lvl.advance(f64::INFINITY).unwrap();
     }
     let before = lvl.leaves();
-    let snapshot = cell_bits(&lvl);
+    let snapshot = cell_values(&lvl);
     let mut finer = Vec::new();
     for &(l, j) in &before {
         for cj in 0..2 {
@@ -248,21 +252,44 @@ fn refine_then_coarsen_is_the_identity() {
     lvl.regrid(&finer).unwrap();
     assert_eq!(lvl.blocks.len(), 4 * before.len());
     lvl.regrid(&before).unwrap();
-    assert!(cell_bits(&lvl) == snapshot, "the fields changed");
+    let after = cell_values(&lvl);
+    let (mut exact, mut worst) = (0usize, 0.0f64);
+    for k in 0..11 {
+        let scale = snapshot.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
+        for (a, b) in snapshot.iter().zip(&after) {
+            worst = worst.max((a[k] - b[k]).abs() / scale);
+        }
+    }
+    for (a, b) in snapshot.iter().zip(&after) {
+        if a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()) {
+            exact += 1;
+        }
+    }
+    println!(
+        "refine then coarsen: {exact} of {} cells bitwise, largest deviation {worst:.1e}",
+        snapshot.len()
+    );
+    assert!(worst <= 1e-13, "largest relative deviation {worst:e}");
+    assert!(exact > 0, "no cell returned bitwise");
 }
 
-/// The bits of every interior cell's volumes, masses, energies (three materials) and
-/// momenta, block by block.
-fn cell_bits(lvl: &Level<2>) -> Vec<u64> {
+/// Every interior cell's volumes, masses, energies (three materials) and momenta, block by
+/// block.
+fn cell_values(lvl: &Level<2>) -> Vec<[f64; 11]> {
     let mut v = Vec::new();
     for b in &lvl.blocks {
         let n = b.ncell();
         for c in b.interior.cells() {
             let i = b.index(c);
+            let mut q = [0.0; 11];
             for m in 0..3 {
-                v.extend([b.vol[m * n + i], b.mass[m * n + i], b.ie[m * n + i]].map(f64::to_bits));
+                q[3 * m] = b.vol[m * n + i];
+                q[3 * m + 1] = b.mass[m * n + i];
+                q[3 * m + 2] = b.ie[m * n + i];
             }
-            v.extend((0..2).map(|d| b.mom[d * n + i].to_bits()));
+            q[9] = b.mom[i];
+            q[10] = b.mom[n + i];
+            v.push(q);
         }
     }
     v

@@ -71,6 +71,32 @@ pub(crate) struct AmrInput {
     pub(crate) lohner_refine: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
     pub(crate) lohner_derefine: Option<f64>,
+    #[serde(default)]
+    pub(crate) fields: Option<Vec<String>>,
+    #[serde(default)]
+    pub(crate) mixed_cells: Option<bool>,
+    #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
+    pub(crate) gradient_refine: Option<f64>,
+    #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
+    pub(crate) gradient_derefine: Option<f64>,
+    #[serde(default)]
+    pub(crate) regions: Vec<AmrRegionInput>,
+}
+
+/// One `[[amr.regions]]` entry as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AmrRegionInput {
+    pub(crate) kind: String,
+    pub(crate) level: i64,
+    #[serde(default, deserialize_with = "opt_lengths")]
+    pub(crate) lo: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "opt_lengths")]
+    pub(crate) hi: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "opt_lengths")]
+    pub(crate) center: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "units::opt::length::deserialize")]
+    pub(crate) radius: Option<f64>,
 }
 
 /// `[run]` as written.

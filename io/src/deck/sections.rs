@@ -1194,6 +1194,42 @@ pub struct AmrSpec {
     pub lohner_refine: f64,
     /// Löhner threshold below which a cell may coarsen, in [0, lohner_refine]; default 0.2.
     pub lohner_derefine: f64,
+    /// Fields the shock criteria evaluate: `"density"`, `"pressure"`; default density.
+    pub fields: Vec<String>,
+    /// Refine cells holding more than one material; default false.
+    pub mixed_cells: bool,
+    /// Normalised-gradient threshold above which a cell refines, dimensionless; default off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gradient_refine: Option<f64>,
+    /// Normalised-gradient threshold below which a cell may coarsen; default half the refine
+    /// threshold.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gradient_derefine: Option<f64>,
+    /// Geometric regions.
+    pub regions: Vec<AmrRegion>,
+}
+
+/// One `[[amr.regions]]` entry: a box (`lo`, `hi`, m) or a ball (`center`, m; `radius`, m)
+/// that refines to `level` (`kind = "refine"`) or limits blocks overlapping it to `level`
+/// (`kind = "limit"`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AmrRegion {
+    /// `"refine"` or `"limit"`.
+    pub kind: String,
+    /// Level.
+    pub level: u32,
+    /// Low box corner, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lo: Option<Vec<f64>>,
+    /// High box corner, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hi: Option<Vec<f64>>,
+    /// Ball centre, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center: Option<Vec<f64>>,
+    /// Ball radius, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
 }
 
 impl Default for AmrSpec {
@@ -1206,6 +1242,11 @@ impl Default for AmrSpec {
             interfaces: true,
             lohner_refine: 0.8,
             lohner_derefine: 0.2,
+            fields: vec!["density".into()],
+            mixed_cells: false,
+            gradient_refine: None,
+            gradient_derefine: None,
+            regions: Vec::new(),
         }
     }
 }
@@ -1265,6 +1306,102 @@ pub(super) fn amr(
             format!("expected a threshold in [0, lohner_refine = {lohner_refine}], got {lohner_derefine}"),
         ));
     }
+    let fields = a.fields.unwrap_or(d.fields);
+    for (k, f) in fields.iter().enumerate() {
+        if f != "density" && f != "pressure" {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key("fields").index(k),
+                format!("expected \"density\" or \"pressure\", got \"{f}\""),
+            ));
+        }
+    }
+    let gradient = match (a.gradient_refine, a.gradient_derefine) {
+        (None, None) => None,
+        (Some(r), dr) => {
+            let dr = dr.unwrap_or(0.5 * r);
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(ctx.value_error(
+                    DeckErrorKind::Unphysical,
+                    &base.key("gradient_refine"),
+                    format!("expected a threshold > 0, got {r}"),
+                ));
+            }
+            if !(dr >= 0.0 && dr <= r) {
+                return Err(ctx.value_error(
+                    DeckErrorKind::Unphysical,
+                    &base.key("gradient_derefine"),
+                    format!("expected a threshold in [0, gradient_refine = {r}], got {dr}"),
+                ));
+            }
+            Some((r, dr))
+        }
+        (None, Some(_)) => {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key("gradient_derefine"),
+                "gradient_derefine needs gradient_refine".to_string(),
+            ))
+        }
+    };
+    let mut regions = Vec::with_capacity(a.regions.len());
+    for (k, r) in a.regions.into_iter().enumerate() {
+        let at = base.key("regions").index(k);
+        if r.kind != "refine" && r.kind != "limit" {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &at.key("kind"),
+                format!("expected \"refine\" or \"limit\", got \"{}\"", r.kind),
+            ));
+        }
+        if r.level < 0 || r.level > max_level as i64 {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &at.key("level"),
+                format!(
+                    "expected a level from 0 to max_level = {max_level}, got {}",
+                    r.level
+                ),
+            ));
+        }
+        let (lo, hi, center, radius) = match (r.lo, r.hi, r.center, r.radius) {
+            (Some(lo), Some(hi), None, None) => {
+                if lo.len() != hi.len() || lo.iter().zip(&hi).any(|(a, b)| b <= a) {
+                    return Err(ctx.value_error(
+                        DeckErrorKind::Unphysical,
+                        &at.key("hi"),
+                        "expected a corner above `lo` on every axis".to_string(),
+                    ));
+                }
+                (Some(lo), Some(hi), None, None)
+            }
+            (None, None, Some(c), Some(radius)) => {
+                if !(radius > 0.0 && radius.is_finite()) {
+                    return Err(ctx.value_error(
+                        DeckErrorKind::Unphysical,
+                        &at.key("radius"),
+                        format!("expected a length > 0, got {radius} m"),
+                    ));
+                }
+                (None, None, Some(c), Some(radius))
+            }
+            _ => {
+                return Err(ctx.value_error(
+                    DeckErrorKind::Unphysical,
+                    &at,
+                    "expected a box (`lo` and `hi`) or a ball (`center` and `radius`)".to_string(),
+                ))
+            }
+        };
+        regions.push(AmrRegion {
+            kind: r.kind,
+            level: r.level as u32,
+            lo,
+            hi,
+            center,
+            radius,
+        });
+    }
     Ok(AmrSpec {
         max_level,
         regrid_interval,
@@ -1273,5 +1410,10 @@ pub(super) fn amr(
         interfaces: a.interfaces.unwrap_or(d.interfaces),
         lohner_refine,
         lohner_derefine,
+        fields,
+        mixed_cells: a.mixed_cells.unwrap_or(d.mixed_cells),
+        gradient_refine: gradient.map(|g| g.0),
+        gradient_derefine: gradient.map(|g| g.1),
+        regions,
     })
 }

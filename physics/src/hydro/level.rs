@@ -148,21 +148,47 @@ enum Source {
     /// Copy of block `b`'s cell `idx` on the same level; momentum components in `flip`
     /// (bit d) change sign.
     Cell { b: u32, idx: u32, flip: u8 },
-    /// The part of coarser block `b`'s cell `idx` that the (finer) ghost cell covers: the
-    /// coarse cell's extensive quantities times `ratio` = V_ghost / V_coarse, i.e. its
-    /// intensive state (densities, specific energies, velocity, fractions) unchanged. Piecewise
-    /// constant, so interfaces stay sharp and the ghost holds no new mixed cells.
+    /// The part of coarser block `b`'s cell `idx` that the (finer) ghost cell covers. Where
+    /// the coarse cell and its face neighbours hold one and the same material only, its
+    /// density, specific energy and velocity are reconstructed linearly (slopes limited by
+    /// the monotonised central limiter, about the r-weighted centroids; coefficients in
+    /// `Level::lin[lin]`); elsewhere the coarse cell's extensive quantities times `ratio` =
+    /// V_ghost / V_coarse, i.e. its intensive state unchanged (piecewise constant, so
+    /// interfaces stay sharp and the ghost holds no new mixed cells).
     Coarse {
         b: u32,
         idx: u32,
         flip: u8,
         ratio: f64,
+        lin: u32,
     },
     /// The sum of the 2^D cells `idx` of finer block `b` that the (coarser) ghost cell
     /// covers (extensive quantities summed, history fields mass-weighted).
     Fine { b: u32, idx: [u32; 8], flip: u8 },
     /// Prescribed inflow state of boundary `side` (dim × 2 + hi).
     Inflow { side: u8 },
+}
+
+/// Geometry of one linearly prolonged ghost cell: the coarse source's face neighbours (local
+/// indices in its block, low and high per axis), the centroid distances to them, m, and the
+/// offset of the ghost's centroid from the coarse centroid, m (axes beyond `D` unused).
+#[derive(Clone, Copy, Debug)]
+struct LinCoeffs {
+    nbr: [[u32; 2]; 3],
+    h: [[f64; 2]; 3],
+    off: [f64; 3],
+}
+
+/// The r-weighted centroid of cell `c` of `level` (midpoints on planar axes; on the r axis of
+/// r–z, r̄ = r_c + Δr²/(12 r_c), which with a signed r_c also holds for the mirror cells
+/// beyond the axis).
+fn centroid<const D: usize>(geom: &Geometry<D>, level: u32, c: IntVect<D>) -> [f64; D] {
+    let mut x = geom.cell_center(level, c);
+    if geom.coord() == CoordSys::Axisymmetric {
+        let dr = geom.cell_size(level)[0];
+        x[0] += dr * dr / (12.0 * x[0]);
+    }
+    x
 }
 
 /// How the neighbour across a block face relates to the block, per pencil: bit 0 the low face
@@ -198,8 +224,15 @@ pub struct Level<const D: usize> {
     /// How many cycles each limit set the step: CFL, volume change, growth, end time.
     pub dt_limit_counts: [u64; 4],
     plan: Vec<Vec<(u32, Source)>>,
+    /// Coefficients of the linearly prolonged ghost cells ([`Source::Coarse`]).
+    lin: Vec<LinCoeffs>,
     /// Per block and direction, the coarse–fine flags of each pencil's end faces.
     face_kinds: Vec<Vec<FaceKinds>>,
+    /// Per block, the ghost cells beyond an outflow side (local index, and per axis whether
+    /// the ghost lies beyond its low (bit d) or high (bit D + d) side): their normal velocity is
+    /// kept pointing out of the domain, so that an outflow side lets material leave but never
+    /// feeds it in.
+    no_inflow: Vec<Vec<(u32, u8)>>,
     /// Block of each (level, block index) key, for the ghost plan and the flux correction.
     owners: HashMap<(u32, IntVect<D>), usize>,
     /// Cells per block per axis.
@@ -326,7 +359,9 @@ impl<const D: usize> Level<D> {
             budget: BoundaryBudget::new(nm, D),
             dt_limit_counts: [0; 4],
             plan: Vec::new(),
+            lin: Vec::new(),
             face_kinds: Vec::new(),
+            no_inflow: Vec::new(),
             owners: HashMap::new(),
             block_shape: shape,
             inflow_fn: None,
@@ -375,12 +410,15 @@ impl<const D: usize> Level<D> {
         }
         self.owners = owners;
         let mut plan = Vec::with_capacity(self.blocks.len());
+        let mut lin = Vec::new();
+        let mut no_inflow_all = Vec::with_capacity(self.blocks.len());
         let mut kinds_all = Vec::with_capacity(self.blocks.len());
         for b in &self.blocks {
             let level = b.level;
             let domain = self.geom.domain(level);
             let (lo, hi) = (domain.lo(), domain.hi());
             let mut entries = Vec::new();
+            let mut no_inflow = Vec::new();
             for c in b.ghosted.cells() {
                 if b.interior.contains(c) {
                     continue;
@@ -388,6 +426,7 @@ impl<const D: usize> Level<D> {
                 let local = b.index(c) as u32;
                 let mut g = c;
                 let mut flip = 0u8;
+                let mut out_sides = 0u8;
                 let mut inflow = None;
                 for d in 0..D {
                     let (l, h) = (lo.0[d], hi.0[d]);
@@ -410,6 +449,7 @@ impl<const D: usize> Level<D> {
                             }
                             Boundary::Outflow => {
                                 g.0[d] = g.0[d].clamp(l, h - 1);
+                                out_sides |= 1 << (d + D * hi_side as usize);
                             }
                             Boundary::Periodic => {
                                 g.0[d] = l + (g.0[d] - l).rem_euclid(h - l);
@@ -444,11 +484,30 @@ impl<const D: usize> Level<D> {
                                 // lie beyond the axis, where the geometry's volume is negative.
                                 let ratio = self.geom.cell_volume(level, g).abs()
                                     / self.geom.cell_volume(level - 1, gc).abs();
+                                let xc = centroid(&self.geom, level - 1, gc);
+                                let xg = centroid(&self.geom, level, g);
+                                let mut co = LinCoeffs {
+                                    nbr: [[0; 2]; 3],
+                                    h: [[1.0; 2]; 3],
+                                    off: [0.0; 3],
+                                };
+                                for d in 0..D {
+                                    for (k, s) in [(0usize, -1i64), (1, 1)] {
+                                        let mut q = gc;
+                                        q.0[d] += s;
+                                        co.nbr[d][k] = o.index(q) as u32;
+                                        let xq = centroid(&self.geom, level - 1, q);
+                                        co.h[d][k] = (xq[d] - xc[d]).abs();
+                                    }
+                                    co.off[d] = xg[d] - xc[d];
+                                }
+                                lin.push(co);
                                 Source::Coarse {
                                     b: ob as u32,
                                     idx: o.index(gc) as u32,
                                     flip,
                                     ratio,
+                                    lin: (lin.len() - 1) as u32,
                                 }
                             }
                             _ => {
@@ -468,8 +527,12 @@ impl<const D: usize> Level<D> {
                     }
                 };
                 entries.push((local, src));
+                if out_sides != 0 {
+                    no_inflow.push((local, out_sides));
+                }
             }
             plan.push(entries);
+            no_inflow_all.push(no_inflow);
             // Coarse–fine flags of each pencil's end faces, per direction.
             let mut per_dir = Vec::with_capacity(D);
             for d in 0..D {
@@ -509,6 +572,8 @@ impl<const D: usize> Level<D> {
             kinds_all.push(per_dir);
         }
         self.plan = plan;
+        self.lin = lin;
+        self.no_inflow = no_inflow_all;
         self.face_kinds = kinds_all;
         Ok(())
     }
@@ -557,6 +622,7 @@ impl<const D: usize> Level<D> {
                 "the leaves cover {covered} base blocks of the domain's {base_blocks}"
             ));
         }
+        let background: Vec<bool> = self.materials.iter().map(|m| m.background).collect();
         let old = std::mem::take(&mut self.blocks);
         let old_owners = std::mem::take(&mut self.owners);
         let geom = &self.geom;
@@ -611,7 +677,22 @@ impl<const D: usize> Level<D> {
                 };
                 let ratio_of = 1i64 << up;
                 let ns = src.ncell();
+                // One level up: a limited linear reconstruction inside pure-material coarse
+                // cells; the rest (and deeper jumps) piecewise constant below.
+                let mut done = vec![false; n];
+                if up == 1 {
+                    let pbox = IndexBox::new(
+                        IntVect::new(std::array::from_fn(|d| lo.0[d].div_euclid(2))),
+                        IntVect::new(std::array::from_fn(|d| (lo.0[d] + bs.0[d]).div_euclid(2))),
+                    );
+                    for cc in pbox.cells() {
+                        prolong_linear_cell(geom, src, cc, &mut nb, nm, nx, &background, &mut done);
+                    }
+                }
                 for c in interior.cells() {
+                    if done[nb.index(c)] {
+                        continue;
+                    }
                     let cc = IntVect::new(std::array::from_fn(|d| c.0[d].div_euclid(ratio_of)));
                     let (i, si) = (nb.index(c), src.index(cc));
                     let ratio =
@@ -723,6 +804,16 @@ impl<const D: usize> Level<D> {
     /// Fills every ghost cell of every block from the plan (inflow ghosts at the current
     /// time; within a cycle, the start of the step, which the Lagrangian step then evolves).
     pub fn fill_ghosts(&mut self) {
+        // Level by level from the coarsest: a fine block's coarse–fine ghosts read the coarse
+        // block's ghost layer (for the slopes), which the previous pass filled.
+        let finest = self.blocks.iter().map(|b| b.level).max().unwrap_or(0);
+        for level in 0..=finest {
+            self.fill_ghosts_of(level);
+        }
+    }
+
+    /// Fills the ghost cells of the blocks of one level.
+    fn fill_ghosts_of(&mut self, level: u32) {
         let t = self.time;
         let nm = self.nmat();
         let nx = self.nextra;
@@ -731,13 +822,17 @@ impl<const D: usize> Level<D> {
         let geom = &self.geom;
         let bcs = &self.boundaries;
         let inflow_fn = &self.inflow_fn;
+        let lin = &self.lin;
         let values: Vec<Vec<f64>> = self
             .plan
             .par_iter()
             .enumerate()
             .map(|(bi, entries)| {
-                let mut buf = Vec::with_capacity(entries.len() * ncomp);
                 let dst = &blocks[bi];
+                if dst.level != level {
+                    return Vec::new();
+                }
+                let mut buf = Vec::with_capacity(entries.len() * ncomp);
                 for &(local, src) in entries {
                     match src {
                         Source::Cell { b, idx, flip } => {
@@ -761,9 +856,24 @@ impl<const D: usize> Level<D> {
                             idx,
                             flip,
                             ratio,
+                            lin: li,
                         } => {
                             let s = &blocks[b as usize];
                             let (i, n) = (idx as usize, s.ncell());
+                            if let Some(m) = pure_stencil(s, i, &lin[li as usize], nm) {
+                                push_linear::<D>(
+                                    &mut buf,
+                                    s,
+                                    i,
+                                    &lin[li as usize],
+                                    m,
+                                    nm,
+                                    nx,
+                                    flip,
+                                    ratio,
+                                );
+                                continue;
+                            }
                             for d in 0..D {
                                 let v = s.mom[d * n + i] * ratio;
                                 buf.push(if flip & (1 << d) != 0 { -v } else { v });
@@ -865,7 +975,9 @@ impl<const D: usize> Level<D> {
             .par_iter_mut()
             .zip(self.plan.par_iter())
             .zip(values.par_iter())
-            .for_each(|((blk, entries), buf)| {
+            .zip(self.no_inflow.par_iter())
+            .filter(|(((blk, _), _), _)| blk.level == level)
+            .for_each(|(((blk, entries), buf), outs)| {
                 let n = blk.ncell();
                 for (e, &(local, _)) in entries.iter().enumerate() {
                     let i = local as usize;
@@ -880,6 +992,18 @@ impl<const D: usize> Level<D> {
                     }
                     for q in 0..nm * nx {
                         blk.extra[q * n + i] = v[D + 3 * nm + q];
+                    }
+                }
+                for &(local, sides) in outs {
+                    let i = local as usize;
+                    for d in 0..D {
+                        let p = &mut blk.mom[d * n + i];
+                        if sides & (1 << d) != 0 {
+                            *p = p.min(0.0);
+                        }
+                        if sides & (1 << (D + d)) != 0 {
+                            *p = p.max(0.0);
+                        }
                     }
                 }
             });
@@ -1593,6 +1717,219 @@ fn deposit_heat<const D: usize>(
 }
 
 /// Kinetic energy of cell `i` of `b` holding `mass` kg, J.
+/// Fills the 2^D children (in `nb`) of coarse cell `cc` of `src` by a conservative limited
+/// linear reconstruction, if `cc` and its face neighbours hold one and the same material only
+/// (marking them in `done`) and is not one of the `constant` materials (the background
+/// fill): the density linear about the volume centroid, the specific
+/// internal energy and the velocity linear about the children's mass centroid, so that the
+/// children's mass, internal energy and momentum sum to the coarse cell's. The kinetic energy
+/// the velocity slopes add, ½ Σ m_k (g·δx_k)², is taken from the internal energy (slopes are
+/// scaled down so that this stays below a tenth of it), keeping the total energy. Slopes are
+/// monotonised central about the r-weighted centroids (van Leer 1977).
+#[allow(clippy::too_many_arguments)]
+fn prolong_linear_cell<const D: usize>(
+    geom: &Geometry<D>,
+    src: &BlockState<D>,
+    cc: IntVect<D>,
+    nb: &mut BlockState<D>,
+    nm: usize,
+    nx: usize,
+    constant: &[bool],
+    done: &mut [bool],
+) {
+    let (ns, n) = (src.ncell(), nb.ncell());
+    let (lc, lf) = (src.level, nb.level);
+    let i = src.index(cc);
+    let mut co = LinCoeffs {
+        nbr: [[0; 2]; 3],
+        h: [[1.0; 2]; 3],
+        off: [0.0; 3],
+    };
+    let xc = centroid(geom, lc, cc);
+    for d in 0..D {
+        for (k, sgn) in [(0usize, -1i64), (1, 1)] {
+            let mut q = cc;
+            q.0[d] += sgn;
+            if !src.ghosted.contains(q) {
+                return;
+            }
+            co.nbr[d][k] = src.index(q) as u32;
+            co.h[d][k] = (centroid(geom, lc, q)[d] - xc[d]).abs();
+        }
+    }
+    let Some(m) = pure_stencil(src, i, &co, nm) else {
+        return;
+    };
+    // The background fill stands for vacuum: it is kept piecewise constant, so that its
+    // temperature floor and speed caps see only states the fill already had.
+    if constant[m] {
+        return;
+    }
+    let rho = |c: usize| src.mass[m * ns + c] / src.vol[m * ns + c];
+    let e = |c: usize| src.ie[m * ns + c] / src.mass[m * ns + c];
+    let slope = |f: &dyn Fn(usize) -> f64, d: usize| {
+        let [l, r] = co.nbr[d];
+        mc_slope(f(l as usize), f(i), f(r as usize), co.h[d])
+    };
+    let g_rho: [f64; D] = std::array::from_fn(|d| slope(&rho, d));
+    let g_e: [f64; D] = std::array::from_fn(|d| slope(&e, d));
+    let mut g_u = [[0.0; D]; D];
+    for (c, row) in g_u.iter_mut().enumerate() {
+        *row = std::array::from_fn(|d| {
+            slope(&|q: usize| src.mom[c * ns + q] / src.mass[m * ns + q], d)
+        });
+    }
+    let kids = IndexBox::new(cc.refine(2), cc.refine(2) + IntVect::splat(2));
+    let nk = 1usize << D;
+    let mut xk = [[0.0; D]; 8];
+    let mut mk = [0.0; 8];
+    let mut vk = [0.0; 8];
+    let (v_c, m_c) = (src.vol[m * ns + i], src.mass[m * ns + i]);
+    let v_geo: f64 = kids.cells().map(|f| geom.cell_volume(lf, f).abs()).sum();
+    let mut xm = [0.0; D];
+    for (k, f) in kids.cells().enumerate() {
+        xk[k] = centroid(geom, lf, f);
+        // The coarse material volume shared by geometric volume (a pure cell may hold less
+        // than its geometric volume only by round-off).
+        vk[k] = v_c * geom.cell_volume(lf, f).abs() / v_geo;
+        let r: f64 = rho(i) + (0..D).map(|d| g_rho[d] * (xk[k][d] - xc[d])).sum::<f64>();
+        mk[k] = r * vk[k];
+        for d in 0..D {
+            xm[d] += mk[k] * xk[k][d];
+        }
+    }
+    let msum: f64 = mk[..nk].iter().sum();
+    for x in xm.iter_mut() {
+        *x /= msum;
+    }
+    // Rescale the masses to the coarse mass exactly (round-off of the centroid sums).
+    for m_k in mk[..nk].iter_mut() {
+        *m_k *= m_c / msum;
+    }
+    let u_c: [f64; D] = std::array::from_fn(|c| src.mom[c * ns + i] / m_c);
+    let mut dke = 0.0;
+    for k in 0..nk {
+        for row in &g_u {
+            let du: f64 = (0..D).map(|d| row[d] * (xk[k][d] - xm[d])).sum();
+            dke += 0.5 * mk[k] * du * du;
+        }
+    }
+    let ie_c = src.ie[m * ns + i];
+    let scale = if dke > 0.1 * ie_c {
+        (0.1 * ie_c / dke).max(0.0).sqrt()
+    } else {
+        1.0
+    };
+    let dke = dke * scale * scale;
+    for (k, f) in kids.cells().enumerate() {
+        let j = nb.index(f);
+        let de: f64 = (0..D).map(|d| g_e[d] * (xk[k][d] - xm[d])).sum();
+        for c in 0..D {
+            let du: f64 = (0..D).map(|d| g_u[c][d] * (xk[k][d] - xm[d])).sum();
+            nb.mom[c * n + j] = mk[k] * (u_c[c] + scale * du);
+        }
+        for q in 0..nm {
+            nb.vol[q * n + j] = 0.0;
+            nb.mass[q * n + j] = 0.0;
+            nb.ie[q * n + j] = 0.0;
+        }
+        nb.vol[m * n + j] = vk[k];
+        nb.mass[m * n + j] = mk[k];
+        nb.ie[m * n + j] = mk[k] * (e(i) + de) - dke * mk[k] / m_c;
+        for q in 0..nm * nx {
+            nb.extra[q * n + j] = src.extra[q * ns + i];
+        }
+        done[j] = true;
+    }
+}
+
+/// The material `m` if coarse cell `i` of `s` and its face neighbours named by `co` hold
+/// only material `m` (every other material's volume zero), so that a linear reconstruction
+/// cannot smear an interface.
+fn pure_stencil<const D: usize>(
+    s: &BlockState<D>,
+    i: usize,
+    co: &LinCoeffs,
+    nm: usize,
+) -> Option<usize> {
+    let n = s.ncell();
+    let m = (0..nm).find(|&m| s.vol[m * n + i] > 0.0)?;
+    let pure =
+        |c: usize| (0..nm).all(|k| k == m || s.vol[k * n + c] == 0.0) && s.mass[m * n + c] > 0.0;
+    if !pure(i) {
+        return None;
+    }
+    for d in 0..D {
+        for k in 0..2 {
+            if !pure(co.nbr[d][k] as usize) {
+                return None;
+            }
+        }
+    }
+    Some(m)
+}
+
+/// Monotonised central slope (per metre) from the values left, centre, right and the centroid
+/// distances `h` to the neighbours (van Leer 1977, J. Comput. Phys. 23, 276).
+#[inline]
+fn mc_slope(ql: f64, qc: f64, qr: f64, h: [f64; 2]) -> f64 {
+    let gl = (qc - ql) / h[0];
+    let gr = (qr - qc) / h[1];
+    if gl * gr <= 0.0 {
+        return 0.0;
+    }
+    let g0 = (qr - ql) / (h[0] + h[1]);
+    g0.signum() * (2.0 * gl.abs()).min(2.0 * gr.abs()).min(g0.abs())
+}
+
+/// Pushes the ghost state linearly reconstructed from pure coarse cell `i` of `s`: the
+/// material's density, specific internal energy and the velocity, each with limited slopes
+/// about the coarse centroid, evaluated at the ghost's centroid; the ghost is full of material
+/// `m` (volume `ratio × V_coarse`). History fields are copied.
+#[allow(clippy::too_many_arguments)]
+fn push_linear<const D: usize>(
+    buf: &mut Vec<f64>,
+    s: &BlockState<D>,
+    i: usize,
+    co: &LinCoeffs,
+    m: usize,
+    nm: usize,
+    nx: usize,
+    flip: u8,
+    ratio: f64,
+) {
+    let n = s.ncell();
+    let rho = |c: usize| s.mass[m * n + c] / s.vol[m * n + c];
+    let e = |c: usize| s.ie[m * n + c] / s.mass[m * n + c];
+    let u = |d: usize, c: usize| s.mom[d * n + c] / s.mass[m * n + c];
+    let recon = |f: &dyn Fn(usize) -> f64| -> f64 {
+        let mut q = f(i);
+        let qc = q;
+        for d in 0..D {
+            let [l, r] = co.nbr[d];
+            q += mc_slope(f(l as usize), qc, f(r as usize), co.h[d]) * co.off[d];
+        }
+        q
+    };
+    let v = s.vol[m * n + i] * ratio;
+    let mass = recon(&rho) * v;
+    for d in 0..D {
+        let p = mass * recon(&|c| u(d, c));
+        buf.push(if flip & (1 << d) != 0 { -p } else { p });
+    }
+    let ie = mass * recon(&e);
+    for k in 0..nm {
+        if k == m {
+            buf.extend_from_slice(&[v, mass, ie]);
+        } else {
+            buf.extend_from_slice(&[0.0, 0.0, 0.0]);
+        }
+    }
+    for q in 0..nm * nx {
+        buf.push(s.extra[q * n + i]);
+    }
+}
+
 fn kinetic<const D: usize>(b: &BlockState<D>, i: usize, mass: f64) -> f64 {
     if mass <= 0.0 {
         return 0.0;

@@ -22,7 +22,7 @@ pub mod level;
 pub mod riemann;
 pub mod sweep;
 
-pub use adapt::{Adaptor, AmrConfig};
+pub use adapt::{Adaptor, AmrConfig, Criterion, RegionShape, RegionSpec, TagField};
 pub use boundary::{Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState};
 pub use closure::Closure;
 pub use level::{BlockState, DtLimit, HydroConfig, Level, MaterialModel, StepError, Totals};

@@ -1,19 +1,31 @@
-//! Strength parameters: the deck form of a material's deviatoric (shear) response.
+//! Strength: the deck form of a material's deviatoric (shear) response, and the models.
 //!
-//! This module holds only the *parameter* types, their serde forms (`[materials.strength]`,
-//! internally tagged by `type`) and their physical checks. The strength model itself — the
-//! hypoelastic deviatoric stress update with the Jaumann rate and the r–z hoop term, and the
-//! radial return to the yield surface — is not implemented yet; it will consume these types.
+//! This module holds the *parameter* types, their serde forms (`[materials.strength]`,
+//! internally tagged by `type`) and their physical checks; [`StrengthSpec::build`] turns them
+//! into a [`StrengthModel`]. The point-wise update — the hypoelastic deviatoric stress update
+//! with the Jaumann rate (the r–z hoop term enters through L_θθ = v_r/r), the radial return to
+//! the yield surface, the mixed-cell averages — is in [`model`].
 //!
 //! References: R. von Mises (1913), "Mechanik der festen Körper im plastisch-deformablen
 //! Zustand", Nachr. Ges. Wiss. Göttingen, Math.-Phys. Kl., 582–592 (the yield criterion);
 //! M. L. Wilkins (1964), "Calculation of elastic-plastic flow", Methods Comput. Phys. 3, 211
 //! (radial return); L. D. Landau & E. M. Lifshitz, *Theory of Elasticity*, §4–5 (the relation
-//! between shear modulus, bulk modulus and Poisson ratio).
+//! between shear modulus, bulk modulus and Poisson ratio); F. Simon & G. Glatzel (1929),
+//! "Bemerkungen zur Schmelzdruckkurve", Z. anorg. allg. Chem. 178, 309 (the melting curve).
 //!
 //! Yield conventions differ by √3 between code families: the equivalent-stress convention
 //! (CTH, Wilkins' KO) yields when √(3 J2) ≥ Y, the √J2 convention (iSALE) when √J2 ≥ Y, with
-//! J2 = ½ s:s. Every von Mises parameter set says which one its `yield_stress` belongs to.
+//! J2 = ½ s:s. Every von Mises parameter set says which one its `yield_stress` belongs to;
+//! the built models always work in the equivalent convention.
+
+pub mod model;
+
+pub use model::{
+    deviatoric_work, elastic_energy_density, jaumann_trial, mixed_cell_deviator,
+    mixed_cell_strength, radial_return, update_deviator, Deviator, MaterialPoint, NoStrength,
+    ReturnMap, ShearModulus, Spin, StepOutcome, Strength, StrengthModel, StressLayout, SymTensor,
+    VelocityGradient, VonMises, YieldAveraging,
+};
 
 use crate::eos::ParamError;
 use crate::units;
@@ -84,6 +96,10 @@ pub struct VonMisesParams {
     /// Which stress invariant `yield_stress` limits; default [`YieldConvention::Equivalent`].
     #[serde(default)]
     pub yield_convention: YieldConvention,
+    /// Melt criterion: at and above the melt temperature the material has no strength.
+    /// None: the model never melts (the caller may still flag a point as melted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub melt: Option<MeltSpec>,
 }
 
 impl VonMisesParams {
@@ -138,6 +154,99 @@ impl VonMisesParams {
                  (a pressure > 0), or both",
             ));
         }
+        if let Some(m) = &self.melt {
+            m.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// Deck form of a melt criterion (`melt = { type = "simon", ... }` in a strength table).
+/// At and above the melt temperature a material has no strength (G = 0, Y = 0).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeltSpec {
+    /// Simon melting curve T_m(p) = T_m0 (1 + p/a)^(1/c).
+    Simon(SimonMelt),
+}
+
+impl MeltSpec {
+    /// Melt temperature at pressure `pressure` (Pa, positive in compression), K.
+    pub fn melt_temperature(&self, pressure: f64) -> f64 {
+        match self {
+            MeltSpec::Simon(s) => s.melt_temperature(pressure),
+        }
+    }
+
+    /// True when temperature `temperature` (K) is at or above the melt temperature at
+    /// `pressure` (Pa). A NaN temperature counts as melted (no strength on bad data).
+    pub fn is_melted(&self, pressure: f64, temperature: f64) -> bool {
+        !matches!(
+            temperature.partial_cmp(&self.melt_temperature(pressure)),
+            Some(std::cmp::Ordering::Less)
+        )
+    }
+
+    /// Checks the parameters; `ParamError::field` is relative to the strength table
+    /// (`"melt.t_m0"`, ...).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match self {
+            MeltSpec::Simon(s) => s.validate(),
+        }
+    }
+}
+
+/// Simon melting curve T_m(p) = T_m0 (1 + p/a)^(1/c) (Simon & Glatzel 1929; the form and
+/// parameter names of iSALE's TMELT0, ASIMON, CSIMON).
+///
+/// For p ≤ −a the bracket is taken as zero (T_m = 0: no solid can exist at such a tension),
+/// which keeps the curve defined for every pressure.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimonMelt {
+    /// Zero-pressure melt temperature T_m0, K. Must be > 0.
+    #[serde(with = "units::temperature")]
+    pub t_m0: f64,
+    /// Simon pressure a, Pa. Must be > 0.
+    #[serde(with = "units::pressure")]
+    pub a: f64,
+    /// Simon exponent c, dimensionless. Must be > 0.
+    #[serde(with = "units::dimensionless")]
+    pub c: f64,
+}
+
+impl SimonMelt {
+    /// Aluminium: T_m0 = 933 K, a = 6.0 GPa, c = 3.0, the Simon constants of the iSALE
+    /// aluminium-impactor inputs of Raducan et al. (2019), Icarus 329, 282 (T_m0 is the melting
+    /// point of pure Al, 933.5 K; the Al-6061 solidus and liquidus are lower, ≈ 855 K and
+    /// ≈ 925 K).
+    pub const ALUMINIUM: SimonMelt = SimonMelt {
+        t_m0: 933.0,
+        a: 6.0e9,
+        c: 3.0,
+    };
+
+    /// Melt temperature at pressure `pressure` (Pa), K.
+    pub fn melt_temperature(&self, pressure: f64) -> f64 {
+        let base = (1.0 + pressure / self.a).max(0.0);
+        self.t_m0 * base.powf(1.0 / self.c)
+    }
+
+    fn validate(&self) -> Result<(), ParamError> {
+        let checks = [
+            (
+                "melt.t_m0",
+                self.t_m0,
+                "a melt temperature > 0 (e.g. \"933 K\")",
+            ),
+            ("melt.a", self.a, "a Simon pressure > 0 (e.g. \"6 GPa\")"),
+            ("melt.c", self.c, "a Simon exponent > 0 (e.g. 3)"),
+        ];
+        for (field, v, what) in checks {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ParamError::new(field, format!("expected {what}, got {v}")));
+            }
+        }
         Ok(())
     }
 }
@@ -177,6 +286,7 @@ mod tests {
             poisson_ratio: nu,
             shear_modulus: g,
             yield_convention: YieldConvention::Equivalent,
+            melt: None,
         }
     }
 
