@@ -69,6 +69,7 @@ fn model(name: &str, shock_slope: f64, gas: bool) -> Result<MaterialModel, Strin
         p_min: if gas { 0.0 } else { -1e30 },
         // The fill gas, as in a run.
         background: gas,
+        strength: None,
     })
 }
 

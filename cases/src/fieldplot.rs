@@ -392,6 +392,7 @@ mod tests {
             shock_slope: 1.2,
             p_min: 0.0,
             background: false,
+            strength: None,
         }
     }
 

@@ -130,12 +130,19 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             .eos
             .build()
             .map_err(|e| CommandError::Input(format!("material `{}`: eos.{e}", m.name)))?;
+        let strength = match &m.strength {
+            didymos_physics::strength::StrengthSpec::None => None,
+            spec => Some(spec.build().map_err(|e| {
+                CommandError::Input(format!("material `{}`: strength.{e}", m.name))
+            })?),
+        };
         models.push(MaterialModel {
             name: m.name.clone(),
             eos,
             shock_slope: m.shock_slope.unwrap_or_else(|| m.eos.shock_slope()),
             p_min: if m.background { 0.0 } else { f64::NEG_INFINITY },
             background: m.background,
+            strength,
         });
     }
     let index_of = |name: &str| -> Result<usize, CommandError> {

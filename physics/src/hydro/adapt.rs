@@ -237,8 +237,9 @@ impl<const D: usize> Adaptor<D> {
     }
 
     /// Tags every block, regrids the tree and carries the state over; returns whether the mesh
-    /// changed. Ghost cells must be filled (they are after every step).
+    /// changed. The ghost cells are filled first (the criteria's stencils reach into them).
     pub fn adapt(&mut self, lvl: &mut Level<D>) -> Result<bool, String> {
+        lvl.fill_ghosts();
         let flags = self.flags(lvl)?;
         let regrid = self
             .tree

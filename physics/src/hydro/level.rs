@@ -12,6 +12,7 @@
 use super::boundary::{Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState};
 use super::sweep::{sweep, FaceFlux, Pencil, SweepError, SweepMaterial, SweepParams, NG};
 use crate::eos::Eos;
+use crate::strength::{MaterialPoint, StrengthModel, StressLayout};
 use didymos_amr::{CoordSys, Geometry, IndexBox, IntVect};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -32,6 +33,9 @@ pub struct MaterialModel {
     /// the whole run), and in a cell shared with other materials it does only its own p dV
     /// work: the cell's dissipation goes to the other materials (see the sweep).
     pub background: bool,
+    /// Strength model (`None`: a fluid). A level with strength needs the advected fields of
+    /// [`crate::state::extra_fields`] (deviatoric stress components, plastic strain, …).
+    pub strength: Option<Box<dyn StrengthModel>>,
 }
 
 /// Time-step and scheme settings.
@@ -67,6 +71,20 @@ impl Default for HydroConfig {
             symmetric_split: false,
         }
     }
+}
+
+/// Wall time spent in the phases of the cycles and regrids so far, s (cumulative; read by the
+/// benchmarks and the run summary, never by the scheme).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Ghost filling.
+    pub ghost_fill: f64,
+    /// The directional sweeps (Lagrangian step and remap of every block).
+    pub sweeps: f64,
+    /// The coarse–fine flux correction.
+    pub flux_correction: f64,
+    /// Regrids (the transfer of the state and the rebuilt exchange plan).
+    pub regrid: f64,
 }
 
 /// Which limit set a cycle's time step.
@@ -146,8 +164,16 @@ pub struct StepError {
 #[derive(Clone, Copy, Debug)]
 enum Source {
     /// Copy of block `b`'s cell `idx` on the same level; momentum components in `flip`
-    /// (bit d) change sign.
-    Cell { b: u32, idx: u32, flip: u8 },
+    /// (bit d) change sign. A ghost beyond a boundary takes the intensive state of the cell
+    /// it maps to: its extensive quantities times `ratio` = V_ghost / V_source, which differs
+    /// from 1 beyond an r boundary away from the axis in r–z (a mirror or a clamped copy
+    /// there is a larger or smaller ring); elsewhere it is exactly 1.
+    Cell {
+        b: u32,
+        idx: u32,
+        flip: u8,
+        ratio: f64,
+    },
     /// The part of coarser block `b`'s cell `idx` that the (finer) ghost cell covers. Where
     /// the coarse cell and its face neighbours hold one and the same material only, its
     /// density, specific energy and velocity are reconstructed linearly (slopes limited by
@@ -163,8 +189,14 @@ enum Source {
         lin: u32,
     },
     /// The sum of the 2^D cells `idx` of finer block `b` that the (coarser) ghost cell
-    /// covers (extensive quantities summed, history fields mass-weighted).
-    Fine { b: u32, idx: [u32; 8], flip: u8 },
+    /// covers (extensive quantities summed and times `ratio` as for [`Source::Cell`],
+    /// history fields mass-weighted).
+    Fine {
+        b: u32,
+        idx: [u32; 8],
+        flip: u8,
+        ratio: f64,
+    },
     /// Prescribed inflow state of boundary `side` (dim × 2 + hi).
     Inflow { side: u8 },
 }
@@ -223,6 +255,8 @@ pub struct Level<const D: usize> {
     pub budget: BoundaryBudget,
     /// How many cycles each limit set the step: CFL, volume change, growth, end time.
     pub dt_limit_counts: [u64; 4],
+    /// Wall time per phase so far.
+    pub phase_seconds: PhaseTimes,
     plan: Vec<Vec<(u32, Source)>>,
     /// Coefficients of the linearly prolonged ghost cells ([`Source::Coarse`]).
     lin: Vec<LinCoeffs>,
@@ -233,6 +267,14 @@ pub struct Level<const D: usize> {
     /// kept pointing out of the domain, so that an outflow side lets material leave but never
     /// feeds it in.
     no_inflow: Vec<Vec<(u32, u8)>>,
+    /// Per mirror (bit d: mirrored across an axis-d boundary), the advected fields that change
+    /// sign in the mirror image: the shear stress components s_ab with exactly one of a, b
+    /// mirrored (bit x of the mask for field x).
+    mirror_neg: [u64; 8],
+    /// Ghost values per block, reused by every fill.
+    fill_bufs: Vec<Vec<f64>>,
+    /// Per block and plan entry, the sweep directions that read the ghost (bit d).
+    need: Vec<Vec<u8>>,
     /// Block of each (level, block index) key, for the ghost plan and the flux correction.
     owners: HashMap<(u32, IntVect<D>), usize>,
     /// Cells per block per axis.
@@ -298,6 +340,14 @@ impl<const D: usize> Level<D> {
                 materials.len()
             ));
         }
+        let axisym = geom.coord() == CoordSys::Axisymmetric;
+        let needed = crate::state::extra_fields(D, axisym).len();
+        if materials.iter().any(|m| m.strength.is_some()) && nextra < needed {
+            return Err(format!(
+                "materials with strength need {needed} advected fields per material ({}), got {nextra}",
+                crate::state::extra_fields(D, axisym).join(", ")
+            ));
+        }
         let shape = IntVect::new(block);
         if (0..D).any(|d| block[d] < NG as i64) {
             return Err(format!(
@@ -358,10 +408,14 @@ impl<const D: usize> Level<D> {
             last_volume_change: 0.0,
             budget: BoundaryBudget::new(nm, D),
             dt_limit_counts: [0; 4],
+            phase_seconds: PhaseTimes::default(),
             plan: Vec::new(),
             lin: Vec::new(),
             face_kinds: Vec::new(),
             no_inflow: Vec::new(),
+            mirror_neg: mirror_masks(D, axisym, nextra),
+            fill_bufs: Vec::new(),
+            need: Vec::new(),
             owners: HashMap::new(),
             block_shape: shape,
             inflow_fn: None,
@@ -412,6 +466,7 @@ impl<const D: usize> Level<D> {
         let mut plan = Vec::with_capacity(self.blocks.len());
         let mut lin = Vec::new();
         let mut no_inflow_all = Vec::with_capacity(self.blocks.len());
+        let mut need_all = Vec::with_capacity(self.blocks.len());
         let mut kinds_all = Vec::with_capacity(self.blocks.len());
         for b in &self.blocks {
             let level = b.level;
@@ -419,6 +474,7 @@ impl<const D: usize> Level<D> {
             let (lo, hi) = (domain.lo(), domain.hi());
             let mut entries = Vec::new();
             let mut no_inflow = Vec::new();
+            let mut needs = Vec::new();
             for c in b.ghosted.cells() {
                 if b.interior.contains(c) {
                     continue;
@@ -477,12 +533,18 @@ impl<const D: usize> Level<D> {
                                 b: ob as u32,
                                 idx: o.index(g) as u32,
                                 flip,
+                                ratio: if g == c {
+                                    1.0
+                                } else {
+                                    self.geom.cell_volume(level, c).abs()
+                                        / self.geom.cell_volume(level, g).abs()
+                                },
                             },
                             -1 => {
                                 let gc = g.coarsen(2);
                                 // The mirrored or wrapped cell's volume: the ghost itself may
                                 // lie beyond the axis, where the geometry's volume is negative.
-                                let ratio = self.geom.cell_volume(level, g).abs()
+                                let ratio = self.geom.cell_volume(level, c).abs()
                                     / self.geom.cell_volume(level - 1, gc).abs();
                                 let xc = centroid(&self.geom, level - 1, gc);
                                 let xg = centroid(&self.geom, level, g);
@@ -521,6 +583,12 @@ impl<const D: usize> Level<D> {
                                     b: ob as u32,
                                     idx,
                                     flip,
+                                    ratio: if g == c {
+                                        1.0
+                                    } else {
+                                        self.geom.cell_volume(level, c).abs()
+                                            / self.geom.cell_volume(level, g).abs()
+                                    },
                                 }
                             }
                         }
@@ -530,8 +598,23 @@ impl<const D: usize> Level<D> {
                 if out_sides != 0 {
                     no_inflow.push((local, out_sides));
                 }
+                // The d-sweep reads the ghosts along d and one transverse layer (the 3×3
+                // neighbourhood of the interface reconstruction); bit 7: a full fill.
+                let mut mask = 1u8 << 7;
+                for d in 0..D {
+                    let inside = (0..D).all(|e| {
+                        e == d
+                            || (c.0[e] >= b.interior.lo().0[e] - 1
+                                && c.0[e] < b.interior.hi().0[e] + 1)
+                    });
+                    if inside {
+                        mask |= 1 << d;
+                    }
+                }
+                needs.push(mask);
             }
             plan.push(entries);
+            need_all.push(needs);
             no_inflow_all.push(no_inflow);
             // Coarse–fine flags of each pencil's end faces, per direction.
             let mut per_dir = Vec::with_capacity(D);
@@ -574,6 +657,7 @@ impl<const D: usize> Level<D> {
         self.plan = plan;
         self.lin = lin;
         self.no_inflow = no_inflow_all;
+        self.need = need_all;
         self.face_kinds = kinds_all;
         Ok(())
     }
@@ -608,6 +692,17 @@ impl<const D: usize> Level<D> {
     /// than one level is filled from that leaf in one step; one coarser than old leaves by
     /// more than one level is an error.
     pub fn regrid(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
+        // The regrid's own ghost fill counts as regrid time, not as ghost filling.
+        let (t0, fill0) = (std::time::Instant::now(), self.phase_seconds.ghost_fill);
+        let r = self.regrid_inner(leaves);
+        self.phase_seconds.ghost_fill = fill0;
+        self.phase_seconds.regrid += t0.elapsed().as_secs_f64();
+        r
+    }
+
+    fn regrid_inner(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
+        // The linear prolongation reads the old blocks' ghost layers.
+        self.fill_ghosts();
         let nm = self.nmat();
         let nx = self.nextra;
         let bs = self.block_shape;
@@ -804,16 +899,28 @@ impl<const D: usize> Level<D> {
     /// Fills every ghost cell of every block from the plan (inflow ghosts at the current
     /// time; within a cycle, the start of the step, which the Lagrangian step then evolves).
     pub fn fill_ghosts(&mut self) {
-        // Level by level from the coarsest: a fine block's coarse–fine ghosts read the coarse
-        // block's ghost layer (for the slopes), which the previous pass filled.
-        let finest = self.blocks.iter().map(|b| b.level).max().unwrap_or(0);
-        for level in 0..=finest {
-            self.fill_ghosts_of(level);
-        }
+        self.fill_ghosts_masked(u8::MAX);
     }
 
-    /// Fills the ghost cells of the blocks of one level.
-    fn fill_ghosts_of(&mut self, level: u32) {
+    /// Fills the ghost cells a sweep along `d` reads: the layers along `d` and one transverse
+    /// layer (the corners beyond it are not read).
+    fn fill_ghosts_for(&mut self, d: usize) {
+        self.fill_ghosts_masked(1 << d);
+    }
+
+    fn fill_ghosts_masked(&mut self, mask: u8) {
+        // Level by level from the coarsest: a fine block's coarse–fine ghosts read the coarse
+        // block's ghost layer (for the slopes), which the previous pass filled.
+        let t0 = std::time::Instant::now();
+        let finest = self.blocks.iter().map(|b| b.level).max().unwrap_or(0);
+        for level in 0..=finest {
+            self.fill_ghosts_of(level, mask);
+        }
+        self.phase_seconds.ghost_fill += t0.elapsed().as_secs_f64();
+    }
+
+    /// Fills the ghost cells of the blocks of one level whose entries match `mask`.
+    fn fill_ghosts_of(&mut self, level: u32, mask: u8) {
         let t = self.time;
         let nm = self.nmat();
         let nx = self.nextra;
@@ -823,32 +930,48 @@ impl<const D: usize> Level<D> {
         let bcs = &self.boundaries;
         let inflow_fn = &self.inflow_fn;
         let lin = &self.lin;
-        let values: Vec<Vec<f64>> = self
-            .plan
-            .par_iter()
+        let mirror_neg = &self.mirror_neg;
+        let needs = &self.need;
+        // One buffer per block, kept between fills (no allocation per fill).
+        let mut values = std::mem::take(&mut self.fill_bufs);
+        values.resize_with(self.blocks.len(), Vec::new);
+        values
+            .par_iter_mut()
+            .zip(self.plan.par_iter())
             .enumerate()
-            .map(|(bi, entries)| {
+            .for_each(|(bi, (buf, entries))| {
+                buf.clear();
                 let dst = &blocks[bi];
                 if dst.level != level {
-                    return Vec::new();
+                    return;
                 }
-                let mut buf = Vec::with_capacity(entries.len() * ncomp);
-                for &(local, src) in entries {
+                buf.reserve(entries.len() * ncomp);
+                let need = &needs[bi];
+                for (&(local, src), &nd) in entries.iter().zip(need) {
+                    if nd & mask == 0 {
+                        continue;
+                    }
                     match src {
-                        Source::Cell { b, idx, flip } => {
+                        Source::Cell {
+                            b,
+                            idx,
+                            flip,
+                            ratio,
+                        } => {
                             let s = &blocks[b as usize];
                             let (i, n) = (idx as usize, s.ncell());
                             for d in 0..D {
-                                let v = s.mom[d * n + i];
+                                let v = s.mom[d * n + i] * ratio;
                                 buf.push(if flip & (1 << d) != 0 { -v } else { v });
                             }
                             for m in 0..nm {
-                                buf.push(s.vol[m * n + i]);
-                                buf.push(s.mass[m * n + i]);
-                                buf.push(s.ie[m * n + i]);
+                                buf.push(s.vol[m * n + i] * ratio);
+                                buf.push(s.mass[m * n + i] * ratio);
+                                buf.push(s.ie[m * n + i] * ratio);
                             }
+                            let neg = mirror_neg[flip as usize];
                             for q in 0..nm * nx {
-                                buf.push(s.extra[q * n + i]);
+                                buf.push(signed(s.extra[q * n + i], neg, q % nx));
                             }
                         }
                         Source::Coarse {
@@ -862,7 +985,7 @@ impl<const D: usize> Level<D> {
                             let (i, n) = (idx as usize, s.ncell());
                             if let Some(m) = pure_stencil(s, i, &lin[li as usize], nm) {
                                 push_linear::<D>(
-                                    &mut buf,
+                                    buf,
                                     s,
                                     i,
                                     &lin[li as usize],
@@ -871,6 +994,7 @@ impl<const D: usize> Level<D> {
                                     nx,
                                     flip,
                                     ratio,
+                                    mirror_neg[flip as usize],
                                 );
                                 continue;
                             }
@@ -883,21 +1007,28 @@ impl<const D: usize> Level<D> {
                                 buf.push(s.mass[m * n + i] * ratio);
                                 buf.push(s.ie[m * n + i] * ratio);
                             }
+                            let neg = mirror_neg[flip as usize];
                             for q in 0..nm * nx {
-                                buf.push(s.extra[q * n + i]);
+                                buf.push(signed(s.extra[q * n + i], neg, q % nx));
                             }
                         }
-                        Source::Fine { b, idx, flip } => {
+                        Source::Fine {
+                            b,
+                            idx,
+                            flip,
+                            ratio,
+                        } => {
                             let s = &blocks[b as usize];
                             let n = s.ncell();
                             let kids = &idx[..1 << D];
                             for d in 0..D {
                                 let v: f64 = kids.iter().map(|&k| s.mom[d * n + k as usize]).sum();
+                                let v = v * ratio;
                                 buf.push(if flip & (1 << d) != 0 { -v } else { v });
                             }
                             for m in 0..nm {
                                 let sum = |a: &[f64]| -> f64 {
-                                    kids.iter().map(|&k| a[m * n + k as usize]).sum()
+                                    kids.iter().map(|&k| a[m * n + k as usize]).sum::<f64>() * ratio
                                 };
                                 buf.push(sum(&s.vol));
                                 buf.push(sum(&s.mass));
@@ -923,7 +1054,7 @@ impl<const D: usize> Level<D> {
                                             .sum::<f64>()
                                             / kids.len() as f64
                                     };
-                                    buf.push(v);
+                                    buf.push(signed(v, mirror_neg[flip as usize], x));
                                 }
                             }
                         }
@@ -968,20 +1099,24 @@ impl<const D: usize> Level<D> {
                         }
                     }
                 }
-                buf
-            })
-            .collect();
+            });
         self.blocks
             .par_iter_mut()
             .zip(self.plan.par_iter())
             .zip(values.par_iter())
             .zip(self.no_inflow.par_iter())
-            .filter(|(((blk, _), _), _)| blk.level == level)
-            .for_each(|(((blk, entries), buf), outs)| {
+            .zip(self.need.par_iter())
+            .filter(|((((blk, _), _), _), _)| blk.level == level)
+            .for_each(|((((blk, entries), buf), outs), need)| {
                 let n = blk.ncell();
-                for (e, &(local, _)) in entries.iter().enumerate() {
+                let mut e = 0;
+                for (&(local, _), &nd) in entries.iter().zip(need) {
+                    if nd & mask == 0 {
+                        continue;
+                    }
                     let i = local as usize;
                     let v = &buf[e * ncomp..(e + 1) * ncomp];
+                    e += 1;
                     for d in 0..D {
                         blk.mom[d * n + i] = v[d];
                     }
@@ -1007,6 +1142,7 @@ impl<const D: usize> Level<D> {
                     }
                 }
             });
+        self.fill_bufs = values;
     }
 
     /// Paints a region: in each interior cell, the fraction `frac(lo, hi)` of the cell (by
@@ -1164,8 +1300,18 @@ impl<const D: usize> Level<D> {
                         // As in the sweep: slivers below the passive fraction carry no
                         // pressure, so their (ill-conditioned) sound speed does not count.
                         if !mat.background && mm > 0.0 && vm > passive * vcell {
-                            let pt = mat.eos.evaluate(mm / vm, b.ie[k] / mm);
-                            mc2 += mm * pt.c2.max(0.0);
+                            let (rho, e) = (mm / vm, b.ie[k] / mm);
+                            let pt = mat.eos.evaluate(rho, e);
+                            let mut c2 = pt.c2.max(0.0);
+                            // Elastic solids: the longitudinal speed, c² + (4/3) G/ρ.
+                            if let Some(model) = &mat.strength {
+                                let point = MaterialPoint::new(rho, pt.p, 0.0, e, rho * c2);
+                                let g = model.shear_modulus(&point, &[]);
+                                if g > 0.0 {
+                                    c2 += 4.0 / 3.0 * g / rho;
+                                }
+                            }
+                            mc2 += mm * c2;
                             mlim += mm;
                         }
                     }
@@ -1246,8 +1392,9 @@ impl<const D: usize> Level<D> {
             self.budget = budget;
             r?
         };
+        // No ghost fill here: every sweep fills first, and so do the regrid and the tagging
+        // (a third fill per cycle cost a tenth of the cycle).
         self.time += dt;
-        self.fill_ghosts();
         self.cycle += 1;
         self.dt_last = dt;
         self.last_volume_change = max_dv;
@@ -1265,7 +1412,7 @@ impl<const D: usize> Level<D> {
         let mut max_dv = 0.0f64;
         for &d in order {
             let _span = tracing::trace_span!("sweep", dir = d).entered();
-            self.fill_ghosts();
+            self.fill_ghosts_for(d);
             max_dv = max_dv.max(self.sweep_dir(d, dt, budget)?);
         }
         Ok(max_dv)
@@ -1329,6 +1476,7 @@ impl<const D: usize> Level<D> {
         dt: f64,
         budget: &mut BoundaryBudget,
     ) -> Result<f64, StepError> {
+        let t_sweep = std::time::Instant::now();
         let nm = self.nmat();
         let nx = self.nextra;
         let geom = &self.geom;
@@ -1347,11 +1495,18 @@ impl<const D: usize> Level<D> {
                 } else {
                     f64::NEG_INFINITY
                 },
+                strength: m.strength.as_deref(),
             })
             .collect();
+        let stress = self
+            .materials
+            .iter()
+            .any(|m| m.strength.is_some())
+            .then(|| StressLayout::new(D, radial_sys));
         let params = self.config.sweep;
         let (cycle, time) = (self.cycle, self.time);
         let face_kinds = &self.face_kinds;
+        let bcs = &self.boundaries;
         let results: Vec<Result<BlockSweep<D>, StepError>> = self
             .blocks
             .par_iter_mut()
@@ -1360,6 +1515,8 @@ impl<const D: usize> Level<D> {
                 || {
                     let mut p = Pencil::new(nm, D - 1, nx);
                     p.dims = D;
+                    p.dir = d;
+                    p.stress = stress;
                     (p, Vec::new())
                 },
                 |(pc, vol0), (bi, b)| {
@@ -1380,6 +1537,10 @@ impl<const D: usize> Level<D> {
                     };
                     let lo_bnd = b.interior.lo().0[d] == domain.lo().0[d];
                     let hi_bnd = b.interior.hi().0[d] == domain.hi().0[d];
+                    pc.wall = [
+                        lo_bnd && matches!(bcs.lo[d], Boundary::Reflecting),
+                        hi_bnd && matches!(bcs.hi[d], Boundary::Reflecting),
+                    ];
                     let kinds = &face_kinds[bi][d];
                     for (p_i, start) in pencil_starts(b, d).enumerate() {
                         let ctr = geom.cell_center(b.level, start);
@@ -1527,8 +1688,11 @@ impl<const D: usize> Level<D> {
                 coarse_fine.push((bi, face, cell, high_side, f));
             }
         }
+        self.phase_seconds.sweeps += t_sweep.elapsed().as_secs_f64();
         if !coarse_fine.is_empty() {
+            let t0 = std::time::Instant::now();
             self.correct_coarse_fine(d, coarse_fine)?;
+            self.phase_seconds.flux_correction += t0.elapsed().as_secs_f64();
         }
         Ok(max_dv)
     }
@@ -1897,6 +2061,7 @@ fn push_linear<const D: usize>(
     nx: usize,
     flip: u8,
     ratio: f64,
+    neg: u64,
 ) {
     let n = s.ncell();
     let rho = |c: usize| s.mass[m * n + c] / s.vol[m * n + c];
@@ -1926,7 +2091,39 @@ fn push_linear<const D: usize>(
         }
     }
     for q in 0..nm * nx {
-        buf.push(s.extra[q * n + i]);
+        buf.push(signed(s.extra[q * n + i], neg, q % nx));
+    }
+}
+
+/// The masks of [`Level::mirror_neg`] for the stress layout of `dims` dimensions (r–z when
+/// `axisym`): the stress components come first among the `nextra` advected fields.
+fn mirror_masks(dims: usize, axisym: bool, nextra: usize) -> [u64; 8] {
+    let pairs: &[(usize, usize)] = match StressLayout::new(dims, axisym) {
+        StressLayout::Uniaxial => &[(0, 0), (1, 1), (2, 2)],
+        StressLayout::PlaneStrain | StressLayout::Axisymmetric => &[(0, 0), (1, 1), (0, 1), (2, 2)],
+        StressLayout::ThreeD => &[(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (2, 0)],
+    };
+    let mut masks = [0u64; 8];
+    if nextra < pairs.len() {
+        return masks;
+    }
+    for (f, mask) in masks.iter_mut().enumerate() {
+        for (x, &(a, b)) in pairs.iter().enumerate() {
+            if ((f >> a) ^ (f >> b)) & 1 == 1 {
+                *mask |= 1 << x;
+            }
+        }
+    }
+    masks
+}
+
+/// `v`, negated when bit `x` of `mask` is set.
+#[inline]
+fn signed(v: f64, mask: u64, x: usize) -> f64 {
+    if (mask >> x) & 1 == 1 {
+        -v
+    } else {
+        v
     }
 }
 

@@ -25,5 +25,7 @@ pub mod sweep;
 pub use adapt::{Adaptor, AmrConfig, Criterion, RegionShape, RegionSpec, TagField};
 pub use boundary::{Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState};
 pub use closure::Closure;
-pub use level::{BlockState, DtLimit, HydroConfig, Level, MaterialModel, StepError, Totals};
+pub use level::{
+    BlockState, DtLimit, HydroConfig, Level, MaterialModel, PhaseTimes, StepError, Totals,
+};
 pub use sweep::{Pencil, SweepParams};

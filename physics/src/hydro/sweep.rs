@@ -25,6 +25,9 @@ use super::closure::{partition, Closure, ClosureMaterial};
 use super::riemann::{two_shock, FaceState};
 use crate::eos::{Eos, EosPoint};
 use crate::interface::{onion_skin_1d, onion_skin_2d, Axis, Face, Slab, CENTRE};
+use crate::strength::{
+    update_deviator, Deviator, MaterialPoint, StrengthModel, StressLayout, VelocityGradient,
+};
 
 /// Ghost cells at each end of a pencil. The remap flux through face k depends on cells
 /// k−4..k+3 (donors, their Lagrangian slopes, the faces those need, and the predictor slopes of
@@ -48,6 +51,8 @@ pub struct SweepMaterial<'a> {
     /// background fill is kept at or above its initial temperature; the energy this adds is
     /// counted in [`SweepStats::floor_energy`].
     pub e_floor: f64,
+    /// Strength model (`None`: a fluid, no deviatoric stress).
+    pub strength: Option<&'a dyn StrengthModel>,
 }
 
 /// Tunable numbers of the sweep.
@@ -110,6 +115,16 @@ pub struct Pencil {
     pub extra: Vec<f64>,
     /// Mesh dimension (1, 2 or 3): selects the interface reconstruction.
     pub dims: usize,
+    /// Mesh axis of the sweep (0 … dims − 1): the tensor axis of the normal stress component.
+    pub dir: usize,
+    /// Layout of the deviatoric stress components at the start of the advected fields, when
+    /// the materials carry them (`None`: no strength in this run).
+    pub stress: Option<StressLayout>,
+    /// Whether the low / high end face of the interior (face `NG` / `n − NG`) is a reflecting
+    /// domain boundary: a wall, whose face velocity is zero. The mirror ghost makes it zero
+    /// by symmetry in planar geometry; beyond an r boundary away from the axis the mirror
+    /// ring is larger than the cell it mirrors, so the symmetry is only approximate there.
+    pub wall: [bool; 2],
     /// For mixed cells: each material's volume fractions of the 3×3 neighbourhood in the
     /// sweep frame (index 3j + i, i along the sweep), `nmat × n`; unused in pure cells.
     pub frac_blocks: Vec<[f64; 9]>,
@@ -159,6 +174,16 @@ struct Scratch {
     gr: Vec<f64>,
     off_lo: Vec<f64>,
     off_hi: Vec<f64>,
+    // Strength: per cell, the cell deviator's normal component along the sweep, its hoop
+    // component, its shear components (sweep axis, transverse axis t; `ntrans × n`) and the
+    // volume fraction of strength-bearing material; per face, the shear traction and the
+    // transverse velocity (`ntrans × (n + 1)`).
+    s_nn: Vec<f64>,
+    s_hoop: Vec<f64>,
+    phi: Vec<f64>,
+    s_nt: Vec<f64>,
+    tau: Vec<f64>,
+    v_face: Vec<f64>,
 }
 
 /// Fluxes through one face over the sweep, from the left cell to the right cell. Used for the
@@ -291,6 +316,12 @@ impl Pencil {
         s.f_extra.resize(m * x * (n + 1), 0.0);
         s.f_mom_t.resize(t * (n + 1), 0.0);
         s.dut.resize(t * n, 0.0);
+        for v in [&mut s.s_nn, &mut s.s_hoop, &mut s.phi] {
+            v.resize(n, 0.0);
+        }
+        s.s_nt.resize(t * n, 0.0);
+        s.tau.resize(t * (n + 1), 0.0);
+        s.v_face.resize(t * (n + 1), 0.0);
     }
 
     /// Volume between positions a < b, m³. In r–z, (b − a)(a + b)/2 rather than the
@@ -333,8 +364,15 @@ impl Pencil {
             ie: (0..m).map(|j| s.f_ie[j * n + k]).collect(),
             ke: s.f_ke[k],
             mom_n: s.f_mom_n[k] + dt * a * s.pstar[k],
-            mom_t: (0..self.ntrans).map(|t| s.f_mom_t[t * n + k]).collect(),
-            work: dt * a * s.pstar[k] * s.ustar[k],
+            // The shear traction τ (tension positive) pushes the right cell along +t: the
+            // momentum and energy it carries from left to right are −τ A Δt and −τ v A Δt.
+            mom_t: (0..self.ntrans)
+                .map(|t| s.f_mom_t[t * n + k] - dt * a * s.tau[t * n + k])
+                .collect(),
+            work: dt * a * s.pstar[k] * s.ustar[k]
+                - (0..self.ntrans)
+                    .map(|t| dt * a * s.tau[t * n + k] * s.v_face[t * n + k])
+                    .sum::<f64>(),
             extra: (0..m * self.nextra).map(|q| s.f_extra[q * n + k]).collect(),
         }
     }
@@ -476,6 +514,198 @@ fn primitives(
         s.c[i] = if mact > 0.0 { (mc2 / mact).sqrt() } else { 0.0 };
         s.s[i] = if mact > 0.0 { ms / mact } else { 1.0 };
         s.floor[i] = floor;
+    }
+}
+
+/// Component (a, b) of a symmetric tensor, axes 0 = x (r), 1 = y (z), 2 = z (θ).
+#[inline]
+fn component(s: &Deviator, a: usize, b: usize) -> f64 {
+    match (a.min(b), a.max(b)) {
+        (0, 0) => s.xx,
+        (1, 1) => s.yy,
+        (2, 2) => s.zz,
+        (0, 1) => s.xy,
+        (1, 2) => s.yz,
+        _ => s.zx,
+    }
+}
+
+/// Mesh axis of transverse momentum component `t` of a sweep along `dir`.
+#[inline]
+fn transverse_axis(dir: usize, t: usize) -> usize {
+    if t < dir {
+        t
+    } else {
+        t + 1
+    }
+}
+
+/// The material point of material `m` in cell `i` for its strength model, from the
+/// primitives of this sweep. The temperature is evaluated only for a model with a melt
+/// criterion.
+fn material_point(
+    pc: &Pencil,
+    mat: &SweepMaterial,
+    model: &dyn StrengthModel,
+    m: usize,
+    i: usize,
+) -> MaterialPoint {
+    let n = pc.n;
+    let k = m * n + i;
+    let s = &pc.scratch;
+    let (rho, e, p) = (s.rho_m[k], s.e_m[k], s.pm[k]);
+    let t = if model.melt_temperature(p).is_some() {
+        mat.eos.temperature(rho, e)
+    } else {
+        0.0
+    };
+    let mut pt = MaterialPoint::new(rho, p, t, e, s.stiff[k]);
+    if let Some(layout) = pc.stress {
+        pt.plastic_strain = pc.extra[(m * pc.nextra + layout.len()) * n + i];
+    }
+    pt
+}
+
+/// The cell deviators of this sweep (volume-fraction-weighted sums of the materials'
+/// deviatoric stresses, the mixed-cell rule of CTH and iSALE): the normal component along the
+/// sweep enters the Riemann problem as p − s_nn, so that the faces carry the normal stress;
+/// the shear components give the face tractions on the transverse momenta (only between two
+/// cells that both hold strength-bearing material: a gas or void neighbour is a free surface);
+/// the sound speed becomes the longitudinal one, c² + (4/3) G/ρ, mass-weighted.
+fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
+    let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
+    let Some(layout) = pc.stress else {
+        return;
+    };
+    let nc = layout.len();
+    let dir = pc.dir;
+    let mut comp = [0.0f64; 6];
+    for i in 0..n {
+        let v = pc.cell_volume(i);
+        let (mut snn, mut shoop, mut phi) = (0.0, 0.0, 0.0);
+        let mut snt = [0.0f64; 2];
+        let (mut mg, mut mass) = (0.0, 0.0);
+        for (m, mat) in mats.iter().enumerate().take(nm) {
+            let k = m * n + i;
+            mass += pc.mass[k];
+            let Some(model) = mat.strength else {
+                continue;
+            };
+            if !pc.scratch.active[k] {
+                continue;
+            }
+            let pt = material_point(pc, mat, model, m, i);
+            let g = model.shear_modulus(&pt, &[]);
+            if g.is_nan() || g <= 0.0 {
+                continue;
+            }
+            for (q, c) in comp.iter_mut().enumerate().take(nc) {
+                *c = pc.extra[(m * nx + q) * n + i];
+            }
+            let s = layout.load(&comp[..nc]);
+            let f = pc.vol[k] / v;
+            snn += f * component(&s, dir, dir);
+            shoop += f * s.zz;
+            for (t, st) in snt.iter_mut().enumerate().take(nt) {
+                *st += f * component(&s, dir, transverse_axis(dir, t));
+            }
+            phi += f;
+            mg += pc.mass[k] * g / pc.scratch.rho_m[k];
+        }
+        let sc = &mut pc.scratch;
+        sc.s_nn[i] = snn;
+        sc.s_hoop[i] = shoop;
+        sc.phi[i] = phi;
+        for t in 0..nt {
+            sc.s_nt[t * n + i] = snt[t];
+        }
+        sc.p[i] -= snn;
+        if mass > 0.0 && mg > 0.0 {
+            sc.c[i] = (sc.c[i] * sc.c[i] + 4.0 / 3.0 * mg / mass).sqrt();
+        }
+    }
+    let nf = n + 1;
+    for t in 0..nt {
+        for k in 1..n {
+            let sc = &mut pc.scratch;
+            let both = sc.phi[k - 1] > 0.0 && sc.phi[k] > 0.0;
+            sc.tau[t * nf + k] = if both {
+                0.5 * (sc.s_nt[t * n + k - 1] + sc.s_nt[t * n + k])
+            } else {
+                0.0
+            };
+            let vel = |c: usize| {
+                let m: f64 = (0..nm).map(|q| pc.mass[q * n + c]).sum();
+                if m > 0.0 {
+                    pc.mom_t[t * n + c] / m
+                } else {
+                    0.0
+                }
+            };
+            let vf = 0.5 * (vel(k - 1) + vel(k));
+            pc.scratch.v_face[t * nf + k] = vf;
+        }
+        pc.scratch.tau[t * nf] = 0.0;
+        pc.scratch.tau[t * nf + n] = 0.0;
+    }
+}
+
+/// Advances the deviatoric stress of every strength-bearing material in cell `i` over the
+/// sweep: the velocity gradient's column along the sweep axis (∂u/∂x from the face
+/// velocities, ∂v_t/∂x from the transverse face velocities) and, in a radial sweep, the hoop
+/// rate `hoop` (1/s); the Jaumann trial and the radial return of the material's model
+/// ([`update_deviator`]); the equivalent plastic strain accumulated. The deviatoric work is
+/// already in the internal energy (the face tractions' work less the kinetic energy); the
+/// plastic work is part of it and is not added again.
+fn update_stresses(
+    pc: &mut Pencil,
+    mats: &[SweepMaterial],
+    i: usize,
+    ul: f64,
+    ur: f64,
+    hoop: f64,
+    dt: f64,
+) {
+    let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
+    let Some(layout) = pc.stress else {
+        return;
+    };
+    let nc = layout.len();
+    let dir = pc.dir;
+    let h = pc.xf[i + 1] - pc.xf[i];
+    let mut l = [[0.0f64; 3]; 3];
+    l[dir][dir] = (ur - ul) / h;
+    let nf = n + 1;
+    for t in 0..nt {
+        let e = transverse_axis(dir, t);
+        l[e][dir] = (pc.scratch.v_face[t * nf + i + 1] - pc.scratch.v_face[t * nf + i]) / h;
+    }
+    if pc.radial {
+        l[2][2] = hoop;
+    }
+    let grad = VelocityGradient::new(l);
+    let mut comp = [0.0f64; 6];
+    for (m, mat) in mats.iter().enumerate().take(nm) {
+        let Some(model) = mat.strength else {
+            continue;
+        };
+        let k = m * n + i;
+        if !pc.scratch.active[k] {
+            continue;
+        }
+        let pt = material_point(pc, mat, model, m, i);
+        for (q, c) in comp.iter_mut().enumerate().take(nc) {
+            *c = pc.extra[(m * nx + q) * n + i];
+        }
+        let mut s = layout.load(&comp[..nc]);
+        let out = update_deviator(model, &pt, &mut [], &grad, dt, &mut s);
+        layout.store(&s, &mut comp[..nc]);
+        for (q, c) in comp.iter().enumerate().take(nc) {
+            pc.extra[(m * nx + q) * n + i] = *c;
+        }
+        if nx > nc {
+            pc.extra[(m * nx + nc) * n + i] += out.plastic_strain_increment;
+        }
     }
 }
 
@@ -654,6 +884,12 @@ pub fn sweep(
     debug_assert!(n > 2 * NG && mats.len() == nm);
     let mut stats = SweepStats::default();
     primitives(pc, mats, params, &mut stats);
+    let strong = pc.stress.is_some() && mats.iter().any(|m| m.strength.is_some());
+    if strong {
+        strength_state(pc, mats);
+    } else {
+        pc.scratch.tau.iter_mut().for_each(|t| *t = 0.0);
+    }
 
     // --- Reconstruction and Hancock predictor (cells 1..n-1). ---
     for i in 0..n {
@@ -709,6 +945,12 @@ pub fn sweep(
         // unclamped linear solution), which the much stiffer side dominates.
         pc.scratch.pstar[k] = ps.max(floor);
     }
+    if pc.wall[0] {
+        pc.scratch.ustar[NG] = 0.0;
+    }
+    if pc.wall[1] {
+        pc.scratch.ustar[n - NG] = 0.0;
+    }
 
     // --- Lagrangian step (cells 1..n-2). ---
     for k in 1..n {
@@ -743,7 +985,35 @@ pub fn sweep(
         let mut p_new = p_old - dt * (ar * pr - al * pl);
         if pc.radial {
             // Hoop term: ∫ p dA over the r-faces' difference (the p/r source of the r-momentum).
-            p_new += dt * pc.scratch.p[i] * (ar - al);
+            // With strength the faces carry σ_rr (p* is then p − s_rr) and the hoop stress is
+            // σ_θθ = −p + s_θθ; `p` holds p − s_rr, so p − s_θθ = p + s_rr − s_θθ.
+            let hoop = if strong {
+                pc.scratch.s_nn[i] - pc.scratch.s_hoop[i]
+            } else {
+                0.0
+            };
+            p_new += dt * (pc.scratch.p[i] + hoop) * (ar - al);
+        }
+        // Shear tractions on the transverse momenta, and their work.
+        let mut shear_work = 0.0;
+        let mut dke_t = 0.0;
+        if strong {
+            let nf = n + 1;
+            for t in 0..nt {
+                let (tl, tr) = (pc.scratch.tau[t * nf + i], pc.scratch.tau[t * nf + i + 1]);
+                if tl == 0.0 && tr == 0.0 {
+                    continue;
+                }
+                let (vl, vr) = (
+                    pc.scratch.v_face[t * nf + i],
+                    pc.scratch.v_face[t * nf + i + 1],
+                );
+                let q_old = pc.mom_t[t * n + i];
+                let q_new = q_old + dt * (ar * tr - al * tl);
+                shear_work += dt * (ar * tr * vr - al * tl * vl);
+                dke_t += 0.5 * (q_new * q_new - q_old * q_old) / mass;
+                pc.mom_t[t * n + i] = q_new;
+            }
         }
         let fill_only = (0..nm).all(|m| mats[m].background || !pc.scratch.active[m * n + i]);
         if fill_only {
@@ -762,8 +1032,8 @@ pub fn sweep(
             p_new = clamped;
         }
         let e_tot_old = ie0 + 0.5 * p_old * p_old / mass;
-        let e_tot_new = e_tot_old - dt * (ar * pr * ur - al * pl * ul);
-        let d_ie = e_tot_new - 0.5 * p_new * p_new / mass - ie0;
+        let e_tot_new = e_tot_old - dt * (ar * pr * ur - al * pl * ul) + shear_work;
+        let d_ie = e_tot_new - 0.5 * p_new * p_new / mass - ie0 - dke_t;
         pc.mom_n[i] = p_new;
         // Share the volume change among materials.
         let dv = vl - v;
@@ -805,6 +1075,17 @@ pub fn sweep(
         let added = apply_floors(pc, mats, i);
         if i >= NG && i < n - NG {
             stats.floor_energy += added;
+        }
+        if strong {
+            // The hoop rate u_r/r as the cell's volumetric rate less ∂u_r/∂r: exact for a
+            // homologous flow in every cell, the one on the axis included (the mean u/r̄ of
+            // the face velocities gives 3/4 of it there).
+            let hoop = if pc.radial {
+                (vl / v).ln() / dt - (ur - ul) / (pc.xf[i + 1] - pc.xf[i])
+            } else {
+                0.0
+            };
+            update_stresses(pc, mats, i, ul, ur, hoop, dt);
         }
     }
 

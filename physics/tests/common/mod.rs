@@ -21,6 +21,7 @@ pub fn ideal_gas(gamma: f64) -> MaterialModel {
         shock_slope: 0.5 * (gamma + 1.0),
         p_min: 0.0,
         background: false,
+        strength: None,
     }
 }
 
@@ -39,6 +40,7 @@ pub fn stiffened(gamma: f64, p_inf: f64, rho0: f64) -> MaterialModel {
         shock_slope: 0.5 * (gamma + 1.0),
         p_min: -1e30,
         background: false,
+        strength: None,
     }
 }
 
@@ -51,6 +53,7 @@ pub fn library(name: &str, shock_slope: f64, gas: bool) -> MaterialModel {
         shock_slope,
         p_min: if gas { 0.0 } else { -1e30 },
         background: gas,
+        strength: None,
     }
 }
 
