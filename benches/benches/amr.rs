@@ -23,7 +23,6 @@ use didymos_physics::hydro::{
 };
 use didymos_physics::materials;
 use didymos_physics::shapes::Shape;
-use didymos_physics::state;
 use std::time::Instant;
 
 /// Base cells per axis.
@@ -76,15 +75,6 @@ fn paint(lvl: &mut Level<2>, z_surface: f64) {
     lvl.paint(2, rho_gas, e_gas, [0.0; 3], &|_, _| 1.0);
     lvl.paint(1, rho_al, e_al, [0.0; 3], &frac(target));
     lvl.paint(0, rho_al, e_al, [0.0, -5000.0, 0.0], &frac(projectile));
-    let nx = lvl.nextra;
-    let di = state::distension_index(2, true);
-    let nm = lvl.nmat();
-    for b in &mut lvl.blocks {
-        let n = b.ncell();
-        for m in 0..nm {
-            b.extra[(m * nx + di) * n..(m * nx + di + 1) * n].fill(1.0);
-        }
-    }
 }
 
 struct Row {
@@ -129,7 +119,8 @@ fn run(threads: usize) -> Result<Row, String> {
                 },
                 ..HydroConfig::default()
             },
-            state::extra_fields(2, true).len(),
+            // As a run configures a strengthless impact: no advected history fields.
+            0,
         )?;
         let z_surface = 0.75 * side;
         paint(&mut lvl, z_surface);

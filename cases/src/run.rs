@@ -207,8 +207,16 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         },
         ..HydroConfig::default()
     };
-    let extra = state::extra_fields(D, axisym);
-    let mut lvl = Level::<D>::new(geom, block, models, boundaries, config, extra.len())
+    // The advected per-material fields (deviatoric stress, plastic strain, damage,
+    // distension) are carried only when a material has a model that uses them: in a
+    // strengthless run they would be two thirds of every ghost copy and remap flux, and all
+    // constant (decision note 0013).
+    let nextra = if models.iter().any(|m| m.strength.is_some()) {
+        state::extra_fields(D, axisym).len()
+    } else {
+        0
+    };
+    let mut lvl = Level::<D>::new(geom, block, models, boundaries, config, nextra)
         .map_err(|e| CommandError::Input(format!("mesh: {e}")))?;
     // The initial state: zero, distension 1 in every material's slot (dense materials), then
     // the regions in deck order. Redone on each initial refinement so that the geometry is
@@ -223,8 +231,10 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             for v in [&mut b.mom, &mut b.vol, &mut b.mass, &mut b.ie, &mut b.extra] {
                 v.fill(0.0);
             }
-            for m in 0..nm {
-                b.extra[(m * nx + di) * n..(m * nx + di + 1) * n].fill(1.0);
+            if nx > di {
+                for m in 0..nm {
+                    b.extra[(m * nx + di) * n..(m * nx + di + 1) * n].fill(1.0);
+                }
             }
         }
         for (k, r) in deck.regions.iter().enumerate() {
