@@ -17,11 +17,10 @@
 //! Run: `cargo bench -p didymos-benches --bench amr`.
 
 use didymos_amr::{CoordSys, Geometry, IntVect};
+use didymos_benches::library_model;
 use didymos_physics::hydro::{
-    Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, Level, MaterialModel, PhaseTimes,
-    SweepParams,
+    Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, Level, PhaseTimes, SweepParams,
 };
-use didymos_physics::materials;
 use didymos_physics::shapes::Shape;
 use std::time::Instant;
 
@@ -39,18 +38,6 @@ const RADIUS: f64 = 3.175e-3;
 const AL_SLOPE: f64 = 1.37;
 /// Shock slope of a monatomic gas in the strong-shock limit, (γ + 1)/2 with γ = 5/3.
 const GAS_SLOPE: f64 = 4.0 / 3.0;
-
-fn model(name: &str, shock_slope: f64, gas: bool) -> Result<MaterialModel, String> {
-    let entry = materials::lookup(name).ok_or_else(|| format!("no library material {name}"))?;
-    Ok(MaterialModel {
-        name: name.into(),
-        eos: entry.eos.build().map_err(|e| format!("{name}: {e}"))?,
-        shock_slope,
-        p_min: if gas { 0.0 } else { -1e30 },
-        background: gas,
-        strength: None,
-    })
-}
 
 fn paint(lvl: &mut Level<2>, z_surface: f64) {
     let (rho_al, e_al) = (
@@ -100,9 +87,9 @@ fn run(threads: usize) -> Result<Row, String> {
         )
         .map_err(|e| format!("geometry: {e}"))?;
         let mats = vec![
-            model("al6061-mg", AL_SLOPE, false)?,
-            model("al6061-mg", AL_SLOPE, false)?,
-            model("background-gas", GAS_SLOPE, true)?,
+            library_model("al6061-mg", AL_SLOPE, false)?,
+            library_model("al6061-mg", AL_SLOPE, false)?,
+            library_model("background-gas", GAS_SLOPE, true)?,
         ];
         let mut lvl = Level::new(
             geom,

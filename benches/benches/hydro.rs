@@ -32,11 +32,12 @@
 //! Run: `cargo bench -p didymos-benches --bench hydro`.
 
 use didymos_amr::{CoordSys, Geometry, IntVect};
-use didymos_benches::{machine_busy_seconds, process_cpu_seconds, rate_of, time_repeats, Rate};
+use didymos_benches::{
+    library_model, machine_busy_seconds, process_cpu_seconds, rate_of, time_repeats, Rate,
+};
 use didymos_physics::hydro::{
     Boundaries, Boundary, HydroConfig, Level, MaterialModel, SweepParams,
 };
-use didymos_physics::materials;
 use didymos_physics::shapes::Shape;
 use didymos_physics::state;
 
@@ -57,21 +58,6 @@ const THREADS: [usize; 2] = [1, 2];
 const AL_SLOPE: f64 = 1.37;
 /// Shock slope of a monatomic gas in the strong-shock limit, (γ + 1)/2 with γ = 5/3.
 const GAS_SLOPE: f64 = 4.0 / 3.0;
-
-fn model(name: &str, shock_slope: f64, gas: bool) -> Result<MaterialModel, String> {
-    let entry = materials::lookup(name).ok_or_else(|| format!("no library material {name}"))?;
-    let eos = entry.eos.build().map_err(|e| format!("{name}: {e}"))?;
-    Ok(MaterialModel {
-        name: name.into(),
-        eos,
-        shock_slope,
-        // Gas: no tension. Solid: no tensile cut-off until a failure model sets one.
-        p_min: if gas { 0.0 } else { -1e30 },
-        // The fill gas, as in a run.
-        background: gas,
-        strength: None,
-    })
-}
 
 /// An empty r–z level of N × N cells of size `dx` (m) with the run's history slots.
 fn rz_level(dx: f64, mats: Vec<MaterialModel>) -> Result<Level<2>, String> {
@@ -119,7 +105,7 @@ fn rz_level(dx: f64, mats: Vec<MaterialModel>) -> Result<Level<2>, String> {
 /// 100 m/s sinusoidal velocity field.
 fn single_material() -> Result<Level<2>, String> {
     let dx = 1.0e-4;
-    let mut lvl = rz_level(dx, vec![model("al6061-mg", AL_SLOPE, false)?])?;
+    let mut lvl = rz_level(dx, vec![library_model("al6061-mg", AL_SLOPE, false)?])?;
     let rho0 = lvl.materials[0].eos.reference_density();
     let e0 = lvl.materials[0].eos.reference_energy();
     let side = N as f64 * dx;
@@ -157,9 +143,9 @@ const RADIUS: f64 = 3.175e-3;
 fn impact(band: f64) -> Result<Level<2>, String> {
     let dx = RADIUS / 40.0;
     let mats = vec![
-        model("al6061-mg", AL_SLOPE, false)?,
-        model("al6061-mg", AL_SLOPE, false)?,
-        model("background-gas", GAS_SLOPE, true)?,
+        library_model("al6061-mg", AL_SLOPE, false)?,
+        library_model("al6061-mg", AL_SLOPE, false)?,
+        library_model("background-gas", GAS_SLOPE, true)?,
     ];
     let mut lvl = rz_level(dx, mats)?;
     let (rho_al, e_al) = (

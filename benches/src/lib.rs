@@ -1,6 +1,8 @@
 //! Shared helpers for the throughput benchmarks: repeat a kernel, report the median rate.
 //! Figures are printed, never asserted (timings are not tests).
 
+use didymos_physics::hydro::MaterialModel;
+use didymos_physics::materials;
 use std::time::Instant;
 
 /// Result of a timed kernel.
@@ -94,4 +96,18 @@ pub fn machine_busy_seconds() -> Option<f64> {
         .map(|&i| ticks.get(i).copied().unwrap_or(0))
         .sum();
     Some(busy as f64 / 100.0)
+}
+
+/// A library material as the benchmarks' solver sees it: a gas is the background fill and takes
+/// no tension; a solid has no tensile cut-off (no failure model yet) and no strength.
+pub fn library_model(name: &str, shock_slope: f64, gas: bool) -> Result<MaterialModel, String> {
+    let entry = materials::lookup(name).ok_or_else(|| format!("no library material {name}"))?;
+    Ok(MaterialModel {
+        name: name.into(),
+        eos: entry.eos.build().map_err(|e| format!("{name}: {e}"))?,
+        shock_slope,
+        p_min: if gas { 0.0 } else { -1e30 },
+        background: gas,
+        strength: None,
+    })
 }
