@@ -250,7 +250,7 @@ impl<const D: usize> Adaptor<D> {
         }
         self.tree = regrid.tree;
         self.set_order();
-        lvl.regrid(&self.ordered_leaves())?;
+        lvl.regrid_filled(&self.ordered_leaves())?;
         Ok(true)
     }
 

@@ -692,6 +692,14 @@ impl<const D: usize> Level<D> {
     /// than one level is filled from that leaf in one step; one coarser than old leaves by
     /// more than one level is an error.
     pub fn regrid(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
+        // The linear prolongation reads the old blocks' ghost layers.
+        self.fill_ghosts();
+        self.regrid_filled(leaves)
+    }
+
+    /// [`Level::regrid`] when the ghost cells are already filled (the adaptor fills them for
+    /// its criteria just before).
+    pub(super) fn regrid_filled(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
         // The regrid's own ghost fill counts as regrid time, not as ghost filling.
         let (t0, fill0) = (std::time::Instant::now(), self.phase_seconds.ghost_fill);
         let r = self.regrid_inner(leaves);
@@ -701,8 +709,6 @@ impl<const D: usize> Level<D> {
     }
 
     fn regrid_inner(&mut self, leaves: &[(u32, IntVect<D>)]) -> Result<(), String> {
-        // The linear prolongation reads the old blocks' ghost layers.
-        self.fill_ghosts();
         let nm = self.nmat();
         let nx = self.nextra;
         let bs = self.block_shape;
@@ -958,21 +964,8 @@ impl<const D: usize> Level<D> {
                             flip,
                             ratio,
                         } => {
-                            let s = &blocks[b as usize];
-                            let (i, n) = (idx as usize, s.ncell());
-                            for d in 0..D {
-                                let v = s.mom[d * n + i] * ratio;
-                                buf.push(if flip & (1 << d) != 0 { -v } else { v });
-                            }
-                            for m in 0..nm {
-                                buf.push(s.vol[m * n + i] * ratio);
-                                buf.push(s.mass[m * n + i] * ratio);
-                                buf.push(s.ie[m * n + i] * ratio);
-                            }
-                            let neg = mirror_neg[flip as usize];
-                            for q in 0..nm * nx {
-                                buf.push(signed(s.extra[q * n + i], neg, q % nx));
-                            }
+                            let (s, i) = (&blocks[b as usize], idx as usize);
+                            push_scaled(buf, s, i, nm, nx, flip, ratio, mirror_neg[flip as usize]);
                         }
                         Source::Coarse {
                             b,
@@ -981,8 +974,7 @@ impl<const D: usize> Level<D> {
                             ratio,
                             lin: li,
                         } => {
-                            let s = &blocks[b as usize];
-                            let (i, n) = (idx as usize, s.ncell());
+                            let (s, i) = (&blocks[b as usize], idx as usize);
                             if let Some(m) = pure_stencil(s, i, &lin[li as usize], nm) {
                                 push_linear::<D>(
                                     buf,
@@ -998,19 +990,7 @@ impl<const D: usize> Level<D> {
                                 );
                                 continue;
                             }
-                            for d in 0..D {
-                                let v = s.mom[d * n + i] * ratio;
-                                buf.push(if flip & (1 << d) != 0 { -v } else { v });
-                            }
-                            for m in 0..nm {
-                                buf.push(s.vol[m * n + i] * ratio);
-                                buf.push(s.mass[m * n + i] * ratio);
-                                buf.push(s.ie[m * n + i] * ratio);
-                            }
-                            let neg = mirror_neg[flip as usize];
-                            for q in 0..nm * nx {
-                                buf.push(signed(s.extra[q * n + i], neg, q % nx));
-                            }
+                            push_scaled(buf, s, i, nm, nx, flip, ratio, mirror_neg[flip as usize]);
                         }
                         Source::Fine {
                             b,
@@ -2004,6 +1984,34 @@ fn prolong_linear_cell<const D: usize>(
             nb.extra[q * n + j] = src.extra[q * ns + i];
         }
         done[j] = true;
+    }
+}
+
+/// Pushes cell `i` of `s` as a ghost value: its extensive quantities times `ratio`, the
+/// momentum components in `flip` and the stress components in `neg` negated (a mirror).
+#[allow(clippy::too_many_arguments)]
+fn push_scaled<const D: usize>(
+    buf: &mut Vec<f64>,
+    s: &BlockState<D>,
+    i: usize,
+    nm: usize,
+    nx: usize,
+    flip: u8,
+    ratio: f64,
+    neg: u64,
+) {
+    let n = s.ncell();
+    for d in 0..D {
+        let v = s.mom[d * n + i] * ratio;
+        buf.push(if flip & (1 << d) != 0 { -v } else { v });
+    }
+    for m in 0..nm {
+        buf.push(s.vol[m * n + i] * ratio);
+        buf.push(s.mass[m * n + i] * ratio);
+        buf.push(s.ie[m * n + i] * ratio);
+    }
+    for q in 0..nm * nx {
+        buf.push(signed(s.extra[q * n + i], neg, q % nx));
     }
 }
 
