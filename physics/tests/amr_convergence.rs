@@ -318,8 +318,8 @@ fn sedov_paint(lvl: &mut Level<2>, r_dep: f64) {
 // by the Löhner estimator on density (0.9 / 0.8), buffer 1, regrid every 2 cycles, and a
 // region at the origin that holds the deposited energy on the finest level (as the uniform
 // run holds it).
-// Measured: uniform L1 7.503e-2, front 1.0292; adaptive 7.336e-2 (0.978), front 1.0281;
-// 33.1 % of the cell updates.
+// Measured: uniform L1 7.481e-2, front 1.0348; adaptive 7.306e-2 (0.977), front 1.0340;
+// 32.2 % of the cell updates.
 #[test]
 fn sedov_adaptive_matches_uniform_fine() {
     let (t, ext, n_fine) = (1.0, 1.2, 128i64);
@@ -400,7 +400,7 @@ fn noh_paint(lvl: &mut Level<2>) {
 // Spherical Noh (γ = 5/3, t = 1, exact front 1/3, post-shock density 64; Noh 1987) at 128²
 // against 32² base cells plus two levels, blocks of 8², refined by the Löhner estimator on
 // density (0.8 / 0.6).
-// Measured: uniform L1 0.1138, front 0.3391; adaptive 0.1200 (1.055), front 0.3387; 14.9 % of
+// Measured: uniform L1 0.1246, front 0.3377; adaptive 0.1269 (1.018), front 0.3386; 14.9 % of
 // the cell updates.
 #[test]
 fn noh_adaptive_matches_uniform_fine() {
@@ -416,15 +416,19 @@ fn noh_adaptive_matches_uniform_fine() {
             velocity: [0.0; 3],
         })
     };
+    // The median of the 12 sector radii: the sectors next to the axis carry the r–z axis
+    // artefact of spherical Noh (a jet or a dip of a few cells), whose extent changes with
+    // details at the axis and would dominate a mean.
     let front = |l: &Level<2>| {
         let pre = (1.0 + t / r_exact).powi(2);
-        shock_radius(
+        let (mut radii, _) = sector_radii(
             l,
             0.5 * (pre + exact.post_shock_density()),
             r_exact,
             (0.4, 0.8),
-        )
-        .0
+        );
+        radii.sort_by(f64::total_cmp);
+        0.5 * (radii[5] + radii[6])
     };
     let mut fine = quadrant(n_fine, 1.0, 16, 5.0 / 3.0, inflow());
     noh_paint(&mut fine);

@@ -433,7 +433,6 @@ fn centroid_r(a: f64, b: f64) -> f64 {
 // the face stresses leaves a net force ∝ (cΔt/r)² per step in a uniform stress field. Each of
 // these fails the bounds.
 #[test]
-#[ignore = "known defect: the r–z hoop force uses the start-of-step pressure while the faces use the half-step p*, a net force ∝ (cΔt/r)² in a uniform stress field (open in issue 5)"]
 fn rz_hoop_strain_uniform_radial_expansion() {
     let (nr, r_max, alpha, t_end) = (128i64, 0.1, 400.0, 5e-6);
     let g = g0();

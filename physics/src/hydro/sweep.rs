@@ -987,12 +987,15 @@ pub fn sweep(
             // Hoop term: ∫ p dA over the r-faces' difference (the p/r source of the r-momentum).
             // With strength the faces carry σ_rr (p* is then p − s_rr) and the hoop stress is
             // σ_θθ = −p + s_θθ; `p` holds p − s_rr, so p − s_θθ = p + s_rr − s_θθ.
-            let hoop = if strong {
-                pc.scratch.s_nn[i] - pc.scratch.s_hoop[i]
-            } else {
-                0.0
-            };
-            p_new += dt * (pc.scratch.p[i] + hoop) * (ar - al);
+            // The pressure is taken at the half step, as the faces' p* is: with the
+            // start-of-step value a uniform stress field leaves a net outward force of order
+            // (cΔt/r)² per step, which doubles the axis velocity of a homologous expansion.
+            let s = &pc.scratch;
+            let h = pc.xf[i + 1] - pc.xf[i];
+            let div = s.du[i] / h + s.u[i] / s.cen[i];
+            let p_half = s.p[i] - 0.5 * dt * s.rho[i] * s.c[i] * s.c[i] * div;
+            let hoop = if strong { s.s_nn[i] - s.s_hoop[i] } else { 0.0 };
+            p_new += dt * (p_half + hoop) * (ar - al);
         }
         // Shear tractions on the transverse momenta, and their work.
         let mut shear_work = 0.0;
