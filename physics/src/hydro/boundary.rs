@@ -94,6 +94,56 @@ pub struct BoundaryBudget {
     pub fill_energy: f64,
     /// Momentum added inside the domain by the fill's flow-speed cap, per axis, kg m/s.
     pub fill_momentum: Vec<f64>,
+    /// The mass and momentum out per side: entry 2d is the low side of axis d, 2d + 1 the high.
+    pub sides: Vec<SideBudget>,
+    /// The mass and momentum out through the parts of the boundary above a plane, when one is
+    /// set ([`BoundaryBudget::set_plane`]): what ejecta carry out of the mesh, for the
+    /// momentum-enhancement factor.
+    pub above: Option<PlaneBudget>,
+}
+
+/// Mass and momentum that left through part of the boundary (negative: came in).
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct SideBudget {
+    /// Mass per material, kg.
+    pub mass: Vec<f64>,
+    /// Momentum per axis (advected plus face-pressure impulse), kg m/s.
+    pub momentum: Vec<f64>,
+}
+
+impl SideBudget {
+    fn new(nmat: usize, dims: usize) -> Self {
+        Self {
+            mass: vec![0.0; nmat],
+            momentum: vec![0.0; dims],
+        }
+    }
+
+    fn add(&mut self, s: f64, d: usize, f: &FaceFlux) {
+        for (a, b) in self.mass.iter_mut().zip(&f.mass) {
+            *a += s * b;
+        }
+        self.momentum[d] += s * f.mom_n;
+        let mut t = 0;
+        for e in 0..self.momentum.len() {
+            if e != d {
+                self.momentum[e] += s * f.mom_t[t];
+                t += 1;
+            }
+        }
+    }
+}
+
+/// The boundary faces whose centre lies above `height` (m) along `axis` (a face normal to
+/// `axis` on its high side always does), and what left through them.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlaneBudget {
+    /// The axis normal to the plane (the impact axis: 1 in r–z and 2-D, 2 in 3-D).
+    pub axis: usize,
+    /// The plane's coordinate along `axis`, m.
+    pub height: f64,
+    /// What left above the plane.
+    pub out: SideBudget,
 }
 
 impl BoundaryBudget {
@@ -107,13 +157,31 @@ impl BoundaryBudget {
             momentum: vec![0.0; dims],
             fill_energy: 0.0,
             fill_momentum: vec![0.0; dims],
+            sides: vec![SideBudget::new(nmat, dims); 2 * dims],
+            above: None,
         }
     }
 
+    /// Starts counting what leaves above the plane `x[axis] = height` (m) from now on.
+    pub fn set_plane(&mut self, axis: usize, height: f64) {
+        self.above = Some(PlaneBudget {
+            axis,
+            height,
+            out: SideBudget::new(self.mass.len(), self.momentum.len()),
+        });
+    }
+
     /// Adds the flux of a boundary face normal to axis `d`; `hi` is true on the high side,
-    /// where a positive (left-to-right) flux leaves the domain.
-    pub fn add_face(&mut self, d: usize, hi: bool, f: &FaceFlux) {
+    /// where a positive (left-to-right) flux leaves the domain. `centre` is the face's centre
+    /// (m; its axis-`d` entry the boundary's coordinate).
+    pub fn add_face(&mut self, d: usize, hi: bool, centre: &[f64], f: &FaceFlux) {
         let s = if hi { 1.0 } else { -1.0 };
+        self.sides[2 * d + hi as usize].add(s, d, f);
+        if let Some(pl) = self.above.as_mut() {
+            if centre[pl.axis] > pl.height {
+                pl.out.add(s, d, f);
+            }
+        }
         for (a, b) in self.mass.iter_mut().zip(&f.mass) {
             *a += s * b;
         }

@@ -9,7 +9,9 @@
 //! averaged pair of orders is the symmetrically weighted sequential splitting (Csomós, Faragó
 //! & Havasi 2005, Comput. Math. Appl. 50, 1017).
 
-use super::boundary::{Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState};
+use super::boundary::{
+    Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState, SideBudget,
+};
 use super::sweep::{sweep, FaceFlux, Pencil, SweepError, SweepMaterial, SweepParams, NG};
 use crate::eos::Eos;
 use crate::strength::{MaterialPoint, StrengthModel, StressLayout};
@@ -1423,10 +1425,14 @@ impl<const D: usize> Level<D> {
             reverse[k] = D - 1 - k;
         }
         let mut bud_a = BoundaryBudget::new(nm, D);
+        bud_a.above = self.budget.above.clone().map(|mut pl| {
+            pl.out = Default::default();
+            pl
+        });
+        let mut bud_b = bud_a.clone();
         let dv_a = self.sweeps(&forward, dt, &mut bud_a)?;
         // blocks: start state again; spare: the forward result.
         std::mem::swap(&mut self.blocks, &mut self.spare);
-        let mut bud_b = BoundaryBudget::new(nm, D);
         let dv_b = self.sweeps(&reverse, dt, &mut bud_b)?;
         self.blocks
             .par_iter_mut()
@@ -1446,6 +1452,24 @@ impl<const D: usize> Level<D> {
         }
         for d in 0..D {
             g.momentum[d] += half(bud_a.momentum[d], bud_b.momentum[d]);
+        }
+        let merge = |g: &mut SideBudget, a: &SideBudget, b: &SideBudget| {
+            for (x, (y, z)) in g.mass.iter_mut().zip(a.mass.iter().zip(&b.mass)) {
+                *x += half(*y, *z);
+            }
+            for (x, (y, z)) in g
+                .momentum
+                .iter_mut()
+                .zip(a.momentum.iter().zip(&b.momentum))
+            {
+                *x += half(*y, *z);
+            }
+        };
+        for (s, (a, b)) in g.sides.iter_mut().zip(bud_a.sides.iter().zip(&bud_b.sides)) {
+            merge(s, a, b);
+        }
+        if let (Some(pl), Some(a), Some(b)) = (g.above.as_mut(), &bud_a.above, &bud_b.above) {
+            merge(&mut pl.out, &a.out, &b.out);
         }
         Ok(dv_a.max(dv_b))
     }
@@ -1599,11 +1623,16 @@ impl<const D: usize> Level<D> {
                             };
                             out.fill.momentum[e] -= st.cap_momentum[j];
                         }
+                        let mut face = [0.0; 3];
+                        face[..D].copy_from_slice(&ctr[..D]);
                         if lo_bnd {
-                            out.boundary.push((false, pc.face_flux(NG, dt)));
+                            face[d] = pc.xf[NG];
+                            out.boundary.push((false, face, pc.face_flux(NG, dt)));
                         }
                         if hi_bnd {
-                            out.boundary.push((true, pc.face_flux(n_along - NG, dt)));
+                            face[d] = pc.xf[n_along - NG];
+                            out.boundary
+                                .push((true, face, pc.face_flux(n_along - NG, dt)));
                         }
                         // Fluxes through coarse–fine faces, keyed by the face (the cell on its
                         // high side) and whether this block lies on the face's high side.
@@ -1661,8 +1690,8 @@ impl<const D: usize> Level<D> {
             for (a, b) in budget.fill_momentum.iter_mut().zip(&r.fill.momentum) {
                 *a += b;
             }
-            for (hi, f) in r.boundary {
-                budget.add_face(d, hi, &f);
+            for (hi, centre, f) in r.boundary {
+                budget.add_face(d, hi, &centre[..D], &f);
             }
             for (face, cell, high_side, f) in r.coarse_fine {
                 coarse_fine.push((bi, face, cell, high_side, f));
@@ -2160,7 +2189,8 @@ struct BlockSweep<const D: usize> {
     max_dv: f64,
     fill: FillTally,
     /// Fluxes through domain-boundary faces (true: the high side).
-    boundary: Vec<(bool, FaceFlux)>,
+    /// Domain-boundary faces: high side?, face centre (m), flux.
+    boundary: Vec<(bool, [f64; 3], FaceFlux)>,
     /// Fluxes through coarse–fine faces: the face (the cell on its high side, wrapped to the
     /// low side across a periodic boundary), the block's cell next to it, whether the block
     /// lies on the face's high side, the flux.

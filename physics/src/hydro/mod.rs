@@ -23,7 +23,9 @@ pub mod riemann;
 pub mod sweep;
 
 pub use adapt::{Adaptor, AmrConfig, Criterion, RegionShape, RegionSpec, TagField};
-pub use boundary::{Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState};
+pub use boundary::{
+    Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState, PlaneBudget, SideBudget,
+};
 pub use closure::Closure;
 pub use level::{
     BlockState, DtLimit, HydroConfig, Level, MaterialModel, PhaseTimes, StepError, Totals,

@@ -176,11 +176,13 @@ struct Scratch {
     off_hi: Vec<f64>,
     // Strength: per cell, the cell deviator's normal component along the sweep, its hoop
     // component, its shear components (sweep axis, transverse axis t; `ntrans × n`) and the
-    // volume fraction of strength-bearing material; per face, the shear traction and the
-    // transverse velocity (`ntrans × (n + 1)`).
+    // volume fraction of strength-bearing material and that material's shear impedance
+    // √(ρG) (kg/(m² s)); per face, the shear traction and the transverse velocity
+    // (`ntrans × (n + 1)`).
     s_nn: Vec<f64>,
     s_hoop: Vec<f64>,
     phi: Vec<f64>,
+    z_shear: Vec<f64>,
     s_nt: Vec<f64>,
     tau: Vec<f64>,
     v_face: Vec<f64>,
@@ -316,7 +318,7 @@ impl Pencil {
         s.f_extra.resize(m * x * (n + 1), 0.0);
         s.f_mom_t.resize(t * (n + 1), 0.0);
         s.dut.resize(t * n, 0.0);
-        for v in [&mut s.s_nn, &mut s.s_hoop, &mut s.phi] {
+        for v in [&mut s.s_nn, &mut s.s_hoop, &mut s.phi, &mut s.z_shear] {
             v.resize(n, 0.0);
         }
         s.s_nt.resize(t * n, 0.0);
@@ -585,6 +587,7 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
         let (mut snn, mut shoop, mut phi) = (0.0, 0.0, 0.0);
         let mut snt = [0.0f64; 2];
         let (mut mg, mut mass) = (0.0, 0.0);
+        let (mut m_s, mut gv) = (0.0, 0.0);
         for (m, mat) in mats.iter().enumerate().take(nm) {
             let k = m * n + i;
             mass += pc.mass[k];
@@ -611,11 +614,19 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
             }
             phi += f;
             mg += pc.mass[k] * g / pc.scratch.rho_m[k];
+            m_s += pc.mass[k];
+            gv += f * g;
         }
         let sc = &mut pc.scratch;
         sc.s_nn[i] = snn;
         sc.s_hoop[i] = shoop;
         sc.phi[i] = phi;
+        // √(ρ̂ Ĝ) of the strength-bearing material: ρ̂ its density, Ĝ its mean modulus.
+        sc.z_shear[i] = if phi > 0.0 {
+            (m_s / (phi * v) * gv / phi).sqrt()
+        } else {
+            0.0
+        };
         for t in 0..nt {
             sc.s_nt[t * n + i] = snt[t];
         }
@@ -627,13 +638,6 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
     let nf = n + 1;
     for t in 0..nt {
         for k in 1..n {
-            let sc = &mut pc.scratch;
-            let both = sc.phi[k - 1] > 0.0 && sc.phi[k] > 0.0;
-            sc.tau[t * nf + k] = if both {
-                0.5 * (sc.s_nt[t * n + k - 1] + sc.s_nt[t * n + k])
-            } else {
-                0.0
-            };
             let vel = |c: usize| {
                 let m: f64 = (0..nm).map(|q| pc.mass[q * n + c]).sum();
                 if m > 0.0 {
@@ -642,8 +646,28 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
                     0.0
                 }
             };
-            let vf = 0.5 * (vel(k - 1) + vel(k));
-            pc.scratch.v_face[t * nf + k] = vf;
+            let (vl, vr) = (vel(k - 1), vel(k));
+            let sc = &mut pc.scratch;
+            let (pl, pr) = (sc.phi[k - 1], sc.phi[k]);
+            let (zl, zr) = (sc.z_shear[k - 1], sc.z_shear[k]);
+            if pl > 0.0 && pr > 0.0 && zl + zr > 0.0 {
+                // The acoustic Riemann problem of the shear wave between the two sides'
+                // material stresses: its Z Δv term resists the odd–even mode of the
+                // transverse velocity that a centred mean of the cells' stresses and
+                // velocities cannot see (it grew into row-by-row stripes in an impact run).
+                // The face carries it over the share where solid meets solid, at most the
+                // smaller strength-bearing volume fraction: the plain mean would put half
+                // the solid's traction on a cell holding a sliver of solid in gas,
+                // accelerating and heating that sliver without bound.
+                let (tl, tr) = (sc.s_nt[t * n + k - 1] / pl, sc.s_nt[t * n + k] / pr);
+                let zs = zl + zr;
+                let tau = (zr * tl + zl * tr + zl * zr * (vr - vl)) / zs;
+                sc.tau[t * nf + k] = pl.min(pr) * tau;
+                sc.v_face[t * nf + k] = (zl * vl + zr * vr + (tr - tl)) / zs;
+            } else {
+                sc.tau[t * nf + k] = 0.0;
+                sc.v_face[t * nf + k] = 0.5 * (vl + vr);
+            }
         }
         pc.scratch.tau[t * nf] = 0.0;
         pc.scratch.tau[t * nf + n] = 0.0;
@@ -651,9 +675,10 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
 }
 
 /// Advances the deviatoric stress of every strength-bearing material in cell `i` over the
-/// sweep: the velocity gradient's column along the sweep axis (∂u/∂x from the face
-/// velocities, ∂v_t/∂x from the transverse face velocities) and, in a radial sweep, the hoop
-/// rate `hoop` (1/s); the Jaumann trial and the radial return of the material's model
+/// sweep: the velocity gradient's column along the sweep axis (∂u/∂x per material from its
+/// share `dvm` (m³) of the Lagrangian volume change, ∂v_t/∂x from the transverse face
+/// velocities) and, in a radial sweep, the hoop rate `hoop` (1/s); the Jaumann trial and the
+/// radial return of the material's model
 /// ([`update_deviator`]); the equivalent plastic strain accumulated. The deviatoric work is
 /// already in the internal energy (the face tractions' work less the kinetic energy); the
 /// plastic work is part of it and is not added again.
@@ -661,8 +686,7 @@ fn update_stresses(
     pc: &mut Pencil,
     mats: &[SweepMaterial],
     i: usize,
-    ul: f64,
-    ur: f64,
+    dvm: &[f64],
     hoop: f64,
     dt: f64,
 ) {
@@ -674,7 +698,6 @@ fn update_stresses(
     let dir = pc.dir;
     let h = pc.xf[i + 1] - pc.xf[i];
     let mut l = [[0.0f64; 3]; 3];
-    l[dir][dir] = (ur - ul) / h;
     let nf = n + 1;
     for t in 0..nt {
         let e = transverse_axis(dir, t);
@@ -683,16 +706,27 @@ fn update_stresses(
     if pc.radial {
         l[2][2] = hoop;
     }
-    let grad = VelocityGradient::new(l);
     let mut comp = [0.0f64; 6];
     for (m, mat) in mats.iter().enumerate().take(nm) {
         let Some(model) = mat.strength else {
             continue;
         };
         let k = m * n + i;
-        if !pc.scratch.active[k] {
+        let v_old = pc.vol[k] - dvm[m];
+        if !pc.scratch.active[k] || v_old <= 0.0 {
             continue;
         }
+        // The normal strain rate of the material itself: in a split sweep it is the rate of
+        // its own volume change (less the hoop rate in r–z), which in a pure cell equals
+        // (u_r − u_l)/Δx. A solid sharing a cell with gas takes the solid's share of the
+        // volume change from the closure; the cell's rate, mostly the gas's, would work the
+        // solid plastically at the yield stress and heat it without bound (the ejecta rim).
+        l[dir][dir] = if pc.radial {
+            (pc.vol[k] / v_old).ln() / dt - hoop
+        } else {
+            dvm[m] / (v_old * dt)
+        };
+        let grad = VelocityGradient::new(l);
         let pt = material_point(pc, mat, model, m, i);
         for (q, c) in comp.iter_mut().enumerate().take(nc) {
             *c = pc.extra[(m * nx + q) * n + i];
@@ -863,6 +897,12 @@ fn material_work(v: f64, m: f64, dv: f64, p: f64, dpdr: f64, dpde: f64) -> f64 {
     }
 }
 
+/// Whether cell `i` holds nothing but the background fill (among its active materials).
+fn fill_only(pc: &Pencil, mats: &[SweepMaterial], i: usize) -> bool {
+    let n = pc.n;
+    (0..pc.nmat).all(|m| mats[m].background || !pc.scratch.active[m * n + i])
+}
+
 fn is_mixed(pc: &Pencil, i: usize) -> bool {
     let n = pc.n;
     (0..pc.nmat)
@@ -898,7 +938,11 @@ pub fn sweep(
     }
     reconstruction_geometry(pc.radial, &pc.xf, &mut pc.scratch, n);
     for i in 1..n - 1 {
-        if is_mixed(pc, i) {
+        // Mixed cells and cells of nothing but the fill stay first order. The fill between
+        // two dense cells sees their pressure difference as its gradient; over its tiny
+        // density the predictor's −(∂p/∂x)/ρ would give it a face velocity of thousands of
+        // km/s (the shear-stressed crater floor of an impact with strength did).
+        if is_mixed(pc, i) || fill_only(pc, mats, i) {
             continue;
         }
         let s = &mut pc.scratch;
@@ -929,7 +973,11 @@ pub fn sweep(
             FaceState {
                 rho: s.rho[i],
                 u: s.u[i] + off * s.du[i] + 0.5 * dt * ut,
-                p: s.p[i] + off * s.dp[i] + 0.5 * dt * pt,
+                // Not below the cell's floor unless the cell itself is: with strength a solid
+                // neighbour's p − s_nn can be a tension, and the limited slope of a gas cell
+                // between two such cells would otherwise give the gas a face tension, which
+                // its near-zero impedance turns into a face speed of tens of km/s.
+                p: (s.p[i] + off * s.dp[i] + 0.5 * dt * pt).max(s.p[i].min(s.floor[i])),
                 c: s.c[i],
                 s: s.s[i],
             }
@@ -1018,8 +1066,7 @@ pub fn sweep(
                 pc.mom_t[t * n + i] = q_new;
             }
         }
-        let fill_only = (0..nm).all(|m| mats[m].background || !pc.scratch.active[m * n + i]);
-        if fill_only {
+        if fill_only(pc, mats, i) {
             // A cell of nothing but the fill, light next to the dense materials, must not be
             // flung by the face pressures its neighbours set: its new velocity stays within
             // those of its faces and its own (what a Godunov step gives within its CFL limit,
@@ -1088,7 +1135,7 @@ pub fn sweep(
             } else {
                 0.0
             };
-            update_stresses(pc, mats, i, ul, ur, hoop, dt);
+            update_stresses(pc, mats, i, &dvm[..nm], hoop, dt);
         }
     }
 
