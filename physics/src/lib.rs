@@ -4,6 +4,7 @@
 //!
 //! All quantities are SI: kg, m, s, K (pressure Pa, specific energy J/kg, density kg/m³).
 
+pub mod diag;
 pub mod eos;
 pub mod exact;
 pub mod hugoniot;

@@ -1,0 +1,11 @@
+//! Diagnostics measured on the mesh state for the history and the benchmark comparisons. They
+//! read a [`Level`](crate::hydro::Level) and never change it.
+//!
+//! - [`crater`]: crater depth and diameter on the composite grid, by the *simple* and the
+//!   *robust* finders of the Stickle et al. (2020) code comparison.
+
+pub mod crater;
+
+pub use crater::{
+    crater_robust, crater_simple, CraterError, CraterSize, CraterSpec, DEFAULT_THRESHOLD,
+};
