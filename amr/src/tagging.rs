@@ -954,8 +954,9 @@ impl<const D: usize> Region<D> {
 
 /// Merges the [`RegionKind::Refine`] regions into `tags` (one per cell of `cells`, a box of
 /// level `geom.level_index()`): a cell whose centre (from `geom`) lies in such a region with
-/// `geom.level_index() < region.level()` is tagged [`Tag::Refine`]. [`RegionKind::Limit`]
-/// regions act per block through [`max_level_for_block`].
+/// `geom.level_index() < region.level()` is tagged [`Tag::Refine`], and one at the region's
+/// level at least [`Tag::Keep`], so that a regrid does not undo the refinement the region
+/// asked for. [`RegionKind::Limit`] regions act per block through [`max_level_for_block`].
 ///
 /// # Errors
 /// [`TagError::LengthMismatch`] if `tags` does not hold one tag per cell of `cells`.
@@ -967,18 +968,23 @@ pub fn tag_regions<const D: usize>(
 ) -> Result<(), TagError> {
     check_len("tag array", box_len(cells), tags.len())?;
     let level = geom.level_index();
-    let active = |r: &&Region<D>| r.kind == RegionKind::Refine && level < r.level;
+    let active = |r: &&Region<D>| r.kind == RegionKind::Refine && level <= r.level;
     if !regions.iter().any(|r| active(&r)) {
         return Ok(());
     }
     for (k, c) in cells.cells().enumerate() {
         let x = geom.cell_center(c);
-        if regions
-            .iter()
-            .filter(active)
-            .any(|r| r.shape.contains_point(&x))
-        {
-            tags[k] = Tag::Refine;
+        for r in regions.iter().filter(active) {
+            if r.shape.contains_point(&x) {
+                merge(
+                    &mut tags[k],
+                    if level < r.level {
+                        Tag::Refine
+                    } else {
+                        Tag::Keep
+                    },
+                );
+            }
         }
     }
     Ok(())

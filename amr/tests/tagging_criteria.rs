@@ -589,7 +589,8 @@ fn region_max_levels_by_hand() {
 
     // Refine-region tagging: box [0.25, 0.5) × [0, 0.25) at level 3 over the whole level-1
     // domain. Centres (i + ½)/16 lie in [0.25, 0.5) for i = 4..=7 and in [0, 0.25) for
-    // j = 0..=3: 16 cells. At level 3 (no longer below the region's level) nothing is tagged.
+    // j = 0..=3: 16 cells. At level 3 (the region's level) the same cells are kept, none
+    // refined; at level 4 nothing is tagged.
     let refine = [Region::new(
         Shape::Box {
             lo: [0.25, 0.0],
@@ -607,6 +608,12 @@ fn region_max_levels_by_hand() {
     let mut tags = vec![Tag::Clear; dom3.num_cells() as usize];
     tag_regions(&refine, &geom.level(3), &dom3, &mut tags).expect("sizes");
     assert_eq!(count(&tags, Tag::Refine), 0);
+    // Level 3 has 64 cells per unit length: centres in [0.25, 0.5) × [0, 0.25) are 16 × 16.
+    assert_eq!(count(&tags, Tag::Keep), 256);
+    let dom4 = geom.domain(4);
+    let mut tags = vec![Tag::Clear; dom4.num_cells() as usize];
+    tag_regions(&refine, &geom.level(4), &dom4, &mut tags).expect("sizes");
+    assert_eq!(count(&tags, Tag::Clear), tags.len());
     // A ball region: centres within 0.1 m of (0.5, 0.5) on level 1 are (i + ½)/16 with
     // (i − 7.5)² + (j − 7.5)² ≤ 1.6², i.e. offsets (±½, ±½), (±1½, ±½), (±½, ±1½): 12 cells.
     let ball = [Region::new(
