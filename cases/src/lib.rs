@@ -6,6 +6,7 @@ pub mod cli;
 pub mod error;
 pub mod fieldplot;
 pub mod hugoniot_cmd;
+pub mod impact;
 pub mod plot;
 pub mod run;
 

@@ -3,6 +3,7 @@
 
 use crate::error::CommandError;
 use crate::fieldplot;
+use crate::impact::{ImpactDiagnostics, ImpactRow};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_io::atomic::write_bytes;
 use didymos_io::deck::{BoundarySide, Deck, Region};
@@ -48,6 +49,22 @@ pub struct RunSummary {
     /// Energy the background fill's temperature floor added less what its speed caps removed,
     /// as a fraction of the initial total energy (decision note 0010).
     pub fill_energy_fraction: f64,
+    /// The impact diagnostics at the end, with a `[diagnostics]` section.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impact: Option<ImpactSummary>,
+}
+
+/// The key impact results of a run (`[diagnostics]`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ImpactSummary {
+    /// The impactor's momentum along the impact axis, kg m/s (per radian in r–z).
+    pub impactor_momentum: f64,
+    /// Height of the ejecta plane above the surface, m.
+    pub ejecta_plane: f64,
+    /// The last history row's measures.
+    pub last: ImpactRow,
+    /// The row of the largest β by the boundary flux.
+    pub beta_boundary_flux_max: ImpactRow,
 }
 
 /// Runs a deck. `out` overrides the deck's output directory.
@@ -328,10 +345,22 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         dir.display()
     );
     let t0 = lvl.totals();
+    let mut impact = match &deck.diagnostics {
+        Some(spec) => Some(ImpactDiagnostics::new(spec, &mut lvl)?),
+        None => None,
+    };
     let history_dt = deck.output.history_interval.unwrap_or(t_end / 200.0);
     let mut history = String::new();
     history_header(&mut history, &lvl);
+    if impact.is_some() {
+        ImpactDiagnostics::header(&mut history);
+    }
+    history.push('\n');
     history_row(&mut history, &lvl, &t0, &t0, 0.0);
+    if let Some(d) = impact.as_mut() {
+        d.row(&mut history, &lvl)?;
+    }
+    history.push('\n');
     let mut next_history = history_dt;
     let mut last_log = Instant::now();
     let mut cell_updates = 0.0f64;
@@ -368,6 +397,11 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         if lvl.time >= next_history * (1.0 - 1e-12) || lvl.time >= t_end {
             let t = lvl.totals();
             history_row(&mut history, &lvl, &t0, &t, dt);
+            if let Some(d) = impact.as_mut() {
+                let _span = tracing::debug_span!("diagnostics").entered();
+                d.row(&mut history, &lvl)?;
+            }
+            history.push('\n');
             next_history += history_dt;
         }
         if last_log.elapsed().as_secs_f64() > 5.0 {
@@ -417,6 +451,20 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         dt_limit_shares: shares,
         mass_out: lvl.budget.mass.clone(),
         fill_energy_fraction: lvl.budget.fill_energy / t0.energy().abs().max(1e-300),
+        impact: impact.as_ref().and_then(|d| {
+            let last = *d.rows.last()?;
+            let max = d
+                .rows
+                .iter()
+                .copied()
+                .max_by(|a, b| a.beta_boundary_flux.total_cmp(&b.beta_boundary_flux))?;
+            Some(ImpactSummary {
+                impactor_momentum: d.impactor_momentum,
+                ejecta_plane: d.plane_height,
+                last,
+                beta_boundary_flux_max: max,
+            })
+        }),
     };
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
@@ -445,7 +493,7 @@ fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>) {
     for a in axes.iter().take(D) {
         let _ = write!(s, ",momentum_{a}[kg*m/s]");
     }
-    let _ = writeln!(
+    let _ = write!(
         s,
         ",kinetic_energy[J],total_energy[J],energy_out[J],mass_out[kg],mass_error[-],energy_error[-]"
     );
@@ -462,7 +510,7 @@ fn history_row<const D: usize>(s: &mut String, lvl: &Level<D>, t0: &Totals, t: &
     }
     let b = &lvl.budget;
     let (dm, de) = lvl.closure_errors(t0, t);
-    let _ = writeln!(
+    let _ = write!(
         s,
         ",{:.12e},{:.12e},{:.12e},{:.12e},{:.3e},{:.3e}",
         t.kinetic,

@@ -38,8 +38,8 @@ mod path;
 mod sections;
 
 pub use sections::{
-    AmrRegion, AmrSpec, BoundarySide, BoundarySpec, HydroSpec, InflowSpec, Mesh, OutputSpec,
-    Region, DEFAULT_BLOCK, DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
+    AmrRegion, AmrSpec, BoundarySide, BoundarySpec, DiagnosticsSpec, HydroSpec, InflowSpec, Mesh,
+    OutputSpec, Region, DEFAULT_BLOCK, DEFAULT_HISTORY_ROWS, MAX_MATERIALS, MAX_SAMPLES,
 };
 
 use didymos_physics::eos::{EosSpec, ParamError};
@@ -84,6 +84,9 @@ pub struct Deck {
     pub output: OutputSpec,
     /// `[amr]`: adaptive refinement (none by default).
     pub amr: AmrSpec,
+    /// `[diagnostics]`: crater, β and ejecta in the history (none by default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diagnostics: Option<DiagnosticsSpec>,
 }
 
 /// The `[run]` section.
@@ -679,6 +682,7 @@ fn resolve(ctx: &Context<'_>, input: DeckInput) -> Result<Deck, DeckError> {
     }
     let output = sections::output(ctx, input.output, &run)?;
     let amr = sections::amr(ctx, input.amr, &materials)?;
+    let diagnostics = sections::diagnostics(ctx, input.diagnostics, mesh.as_ref(), &materials)?;
 
     Ok(Deck {
         version: DECK_VERSION,
@@ -690,6 +694,7 @@ fn resolve(ctx: &Context<'_>, input: DeckInput) -> Result<Deck, DeckError> {
         regions,
         output,
         amr,
+        diagnostics,
     })
 }
 

@@ -51,6 +51,21 @@ pub(crate) struct DeckInput {
     pub(crate) output: OutputInput,
     #[serde(default)]
     pub(crate) amr: AmrInput,
+    #[serde(default)]
+    pub(crate) diagnostics: Option<DiagnosticsInput>,
+}
+
+/// `[diagnostics]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DiagnosticsInput {
+    #[serde(deserialize_with = "units::length::deserialize")]
+    pub(crate) surface: f64,
+    pub(crate) target: Vec<String>,
+    #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
+    pub(crate) threshold: Option<f64>,
+    #[serde(default, deserialize_with = "units::opt::length::deserialize")]
+    pub(crate) ejecta_plane: Option<f64>,
 }
 
 /// `[amr]` as written.

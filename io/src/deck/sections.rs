@@ -6,8 +6,8 @@
 //! those of deserialisation (see the parent module).
 
 use super::input::{
-    AmrInput, BoundariesInput, HydroInput, InflowInput, MeshInput, OutputInput, RawQuantity,
-    RegionInput, SideInput,
+    AmrInput, BoundariesInput, DiagnosticsInput, HydroInput, InflowInput, MeshInput, OutputInput,
+    RawQuantity, RegionInput, SideInput,
 };
 use super::locate::Anchor;
 use super::path::KeyPath;
@@ -1416,4 +1416,99 @@ pub(super) fn amr(
         gradient_derefine: gradient.map(|g| g.1),
         regions,
     })
+}
+
+/// The `[diagnostics]` section: the impact diagnostics of the history (crater by both
+/// finders, β by its three definitions, ejected mass). Absent: the history has none of them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DiagnosticsSpec {
+    /// The pre-impact target surface along the impact axis (the last mesh axis, z), m. The
+    /// impact runs along −z.
+    pub surface: f64,
+    /// The materials that make up the target (the crater is the cavity in them).
+    pub target: Vec<String>,
+    /// Target volume fraction (of a cell's part below the surface) at which a cell counts as
+    /// filled, in (0, 1); default 0.5.
+    pub threshold: f64,
+    /// Height above the surface of the plane whose upward crossings give the plane-crossing
+    /// β, m (default: the volume-equivalent sphere radius of the impactor, all non-target
+    /// non-fill material at the start; written out on reading only when given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ejecta_plane: Option<f64>,
+}
+
+/// Reads and checks `[diagnostics]`.
+pub(super) fn diagnostics(
+    ctx: &Context<'_>,
+    d: Option<DiagnosticsInput>,
+    mesh: Option<&Mesh>,
+    materials: &[Material],
+) -> Result<Option<DiagnosticsSpec>, DeckError> {
+    let Some(d) = d else {
+        return Ok(None);
+    };
+    let base = KeyPath::root().key("diagnostics");
+    if d.target.is_empty() {
+        return Err(ctx.value_error(
+            DeckErrorKind::Unphysical,
+            &base.key("target"),
+            "expected at least one target material".to_string(),
+        ));
+    }
+    for (k, name) in d.target.iter().enumerate() {
+        match materials.iter().find(|m| &m.name == name) {
+            None => {
+                let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+                return Err(ctx.value_error(
+                    DeckErrorKind::UnknownMaterial,
+                    &base.key("target").index(k),
+                    format!("no material named `{name}`; the deck has {names:?}"),
+                ));
+            }
+            Some(m) if m.background => {
+                return Err(ctx.value_error(
+                    DeckErrorKind::Unphysical,
+                    &base.key("target").index(k),
+                    format!("`{name}` is the background fill, which cannot be the target"),
+                ));
+            }
+            Some(_) => {}
+        }
+    }
+    let threshold = d.threshold.unwrap_or(0.5);
+    if !(threshold > 0.0 && threshold < 1.0) {
+        return Err(ctx.value_error(
+            DeckErrorKind::Unphysical,
+            &base.key("threshold"),
+            format!("expected a volume fraction in (0, 1), got {threshold}"),
+        ));
+    }
+    if let Some(h) = d.ejecta_plane {
+        if h.is_nan() || h <= 0.0 {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key("ejecta_plane"),
+                format!("expected a height above the surface > 0 m, got {h} m"),
+            ));
+        }
+    }
+    if let Some(mesh) = mesh {
+        let z = mesh.lo.len() - 1;
+        if !(d.surface > mesh.lo[z] && d.surface < mesh.hi[z]) {
+            return Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key("surface"),
+                format!(
+                    "expected a height inside the mesh, {} to {} m along its last axis, got {} m",
+                    mesh.lo[z], mesh.hi[z], d.surface
+                ),
+            ));
+        }
+    }
+    Ok(Some(DiagnosticsSpec {
+        surface: d.surface,
+        target: d.target,
+        threshold,
+        ejecta_plane: d.ejecta_plane,
+    }))
 }

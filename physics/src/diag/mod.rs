@@ -3,9 +3,12 @@
 //!
 //! - [`crater`]: crater depth and diameter on the composite grid, by the *simple* and the
 //!   *robust* finders of the Stickle et al. (2020) code comparison.
+//! - [`beta`]: the momentum-enhancement factor β by the comparison's three definitions.
 
+pub mod beta;
 pub mod crater;
 
+pub use beta::{ejecta_above, Beta, BetaTally, Ejecta};
 pub use crater::{
     crater_robust, crater_simple, CraterError, CraterSize, CraterSpec, DEFAULT_THRESHOLD,
 };

@@ -100,6 +100,12 @@ pub struct BoundaryBudget {
     /// set ([`BoundaryBudget::set_plane`]): what ejecta carry out of the mesh, for the
     /// momentum-enhancement factor.
     pub above: Option<PlaneBudget>,
+    /// What crossed an interior plane upwards (mass per material; momentum of the materials
+    /// other than the background fill), when one is set ([`BoundaryBudget::set_crossing`]):
+    /// each face of the plane counts only in the steps in which mass moves up through it, so
+    /// material that falls back is not taken off again, as a tracer counted when it first
+    /// reaches the plane is not. The plane is taken at the face of each level nearest to it.
+    pub crossing: Option<PlaneBudget>,
 }
 
 /// Mass and momentum that left through part of the boundary (negative: came in).
@@ -159,7 +165,17 @@ impl BoundaryBudget {
             fill_momentum: vec![0.0; dims],
             sides: vec![SideBudget::new(nmat, dims); 2 * dims],
             above: None,
+            crossing: None,
         }
+    }
+
+    /// Starts counting what crosses the interior plane `x[axis] = height` (m) upwards.
+    pub fn set_crossing(&mut self, axis: usize, height: f64) {
+        self.crossing = Some(PlaneBudget {
+            axis,
+            height,
+            out: SideBudget::new(self.mass.len(), self.momentum.len()),
+        });
     }
 
     /// Starts counting what leaves above the plane `x[axis] = height` (m) from now on.

@@ -10,7 +10,7 @@
 //! & Havasi 2005, Comput. Math. Appl. 50, 1017).
 
 use super::boundary::{
-    Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState, SideBudget,
+    Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState, PlaneBudget, SideBudget,
 };
 use super::sweep::{sweep, FaceFlux, Pencil, SweepError, SweepMaterial, SweepParams, NG};
 use crate::eos::Eos;
@@ -1425,10 +1425,17 @@ impl<const D: usize> Level<D> {
             reverse[k] = D - 1 - k;
         }
         let mut bud_a = BoundaryBudget::new(nm, D);
-        bud_a.above = self.budget.above.clone().map(|mut pl| {
-            pl.out = Default::default();
-            pl
-        });
+        let fresh = |pl: &Option<PlaneBudget>| {
+            pl.clone().map(|mut pl| {
+                pl.out = SideBudget {
+                    mass: vec![0.0; nm],
+                    momentum: vec![0.0; D],
+                };
+                pl
+            })
+        };
+        bud_a.above = fresh(&self.budget.above);
+        bud_a.crossing = fresh(&self.budget.crossing);
         let mut bud_b = bud_a.clone();
         let dv_a = self.sweeps(&forward, dt, &mut bud_a)?;
         // blocks: start state again; spare: the forward result.
@@ -1471,6 +1478,11 @@ impl<const D: usize> Level<D> {
         if let (Some(pl), Some(a), Some(b)) = (g.above.as_mut(), &bud_a.above, &bud_b.above) {
             merge(&mut pl.out, &a.out, &b.out);
         }
+        if let (Some(pl), Some(a), Some(b)) =
+            (g.crossing.as_mut(), &bud_a.crossing, &bud_b.crossing)
+        {
+            merge(&mut pl.out, &a.out, &b.out);
+        }
         Ok(dv_a.max(dv_b))
     }
 
@@ -1511,6 +1523,7 @@ impl<const D: usize> Level<D> {
         let (cycle, time) = (self.cycle, self.time);
         let face_kinds = &self.face_kinds;
         let bcs = &self.boundaries;
+        let crossing_plane = budget.crossing.as_ref().map(|c| (c.axis, c.height));
         let results: Vec<Result<BlockSweep<D>, StepError>> = self
             .blocks
             .par_iter_mut()
@@ -1533,12 +1546,22 @@ impl<const D: usize> Level<D> {
                     let n_along = b.ghosted.shape().0[d] as usize;
                     pc.resize(n_along);
                     let ncell = b.ncell();
+                    let mut mass_buf = [0.0f64; MAX_MATERIALS];
+                    let mass_buf = &mut mass_buf[..nm];
                     let mut out = BlockSweep {
                         max_dv: 0.0,
                         fill: FillTally::new(D),
                         boundary: Vec::new(),
+                        crossing: (vec![0.0; nm], 0.0),
                         coarse_fine: Vec::new(),
                     };
+                    // The face of this level nearest the crossing plane, when this sweep is
+                    // along its axis: counted by the block whose interior holds the cell above.
+                    let plane_face = crossing_plane.and_then(|(axis, h)| {
+                        (axis == d).then(|| {
+                            ((h - geom.lo()[d]) / dx[d]).round() as i64 - b.interior.lo().0[d]
+                        })
+                    });
                     let lo_bnd = b.interior.lo().0[d] == domain.lo().0[d];
                     let hi_bnd = b.interior.hi().0[d] == domain.hi().0[d];
                     pc.wall = [
@@ -1623,6 +1646,24 @@ impl<const D: usize> Level<D> {
                             };
                             out.fill.momentum[e] -= st.cap_momentum[j];
                         }
+                        if let Some(kf) = plane_face {
+                            let k = kf + NG as i64;
+                            if kf >= 0 && kf < b.interior.shape().0[d] {
+                                let k = k as usize;
+                                let mom = pc.advected_through(k, mass_buf);
+                                let up: f64 = (0..nm)
+                                    .filter(|&m| !mats[m].background)
+                                    .map(|m| mass_buf[m])
+                                    .sum();
+                                let all: f64 = mass_buf.iter().sum();
+                                if up > 0.0 && all > 0.0 {
+                                    for m in 0..nm {
+                                        out.crossing.0[m] += mass_buf[m];
+                                    }
+                                    out.crossing.1 += mom * up / all;
+                                }
+                            }
+                        }
                         let mut face = [0.0; 3];
                         face[..D].copy_from_slice(&ctr[..D]);
                         if lo_bnd {
@@ -1689,6 +1730,12 @@ impl<const D: usize> Level<D> {
             budget.fill_energy += r.fill.energy;
             for (a, b) in budget.fill_momentum.iter_mut().zip(&r.fill.momentum) {
                 *a += b;
+            }
+            if let Some(c) = budget.crossing.as_mut() {
+                for (a, b) in c.out.mass.iter_mut().zip(&r.crossing.0) {
+                    *a += b;
+                }
+                c.out.momentum[d] += r.crossing.1;
             }
             for (hi, centre, f) in r.boundary {
                 budget.add_face(d, hi, &centre[..D], &f);
@@ -2188,9 +2235,11 @@ fn pencil_starts<const D: usize>(b: &BlockState<D>, d: usize) -> impl Iterator<I
 struct BlockSweep<const D: usize> {
     max_dv: f64,
     fill: FillTally,
-    /// Fluxes through domain-boundary faces (true: the high side).
     /// Domain-boundary faces: high side?, face centre (m), flux.
     boundary: Vec<(bool, [f64; 3], FaceFlux)>,
+    /// Upward crossings of the budget's interior plane: mass per material, and the momentum
+    /// along the plane's axis of the materials other than the fill, kg m/s.
+    crossing: (Vec<f64>, f64),
     /// Fluxes through coarse–fine faces: the face (the cell on its high side, wrapped to the
     /// low side across a periodic boundary), the block's cell next to it, whether the block
     /// lies on the face's high side, the flux.

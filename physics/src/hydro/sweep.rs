@@ -176,9 +176,8 @@ struct Scratch {
     off_hi: Vec<f64>,
     // Strength: per cell, the cell deviator's normal component along the sweep, its hoop
     // component, its shear components (sweep axis, transverse axis t; `ntrans × n`) and the
-    // volume fraction of strength-bearing material and that material's shear impedance
-    // √(ρG) (kg/(m² s)); per face, the shear traction and the transverse velocity
-    // (`ntrans × (n + 1)`).
+    // volume fraction of strength-bearing material and that material's mean shear modulus
+    // (Pa); per face, the shear traction and the transverse velocity (`ntrans × (n + 1)`).
     s_nn: Vec<f64>,
     s_hoop: Vec<f64>,
     phi: Vec<f64>,
@@ -356,6 +355,21 @@ impl Pencil {
 
     /// Flux through face `k` (left face of cell k) recorded by the last sweep.
     pub fn face_flux(&self, k: usize, dt: f64) -> FaceFlux {
+        self.face_flux_impl(k, dt)
+    }
+
+    /// The mass advected through face `k` (of `2..=n-2`) per material into `mass` (kg), and
+    /// the momentum along the sweep it carries, kg m/s (no pressure impulse): what crosses
+    /// an interior plane.
+    pub fn advected_through(&self, k: usize, mass: &mut [f64]) -> f64 {
+        let n = self.n + 1;
+        for (j, m) in mass.iter_mut().enumerate().take(self.nmat) {
+            *m = self.scratch.f_mass[j * n + k];
+        }
+        self.scratch.f_mom_n[k]
+    }
+
+    fn face_flux_impl(&self, k: usize, dt: f64) -> FaceFlux {
         let (m, n) = (self.nmat, self.n + 1);
         let s = &self.scratch;
         let xm = self.xf[k] + 0.5 * s.ustar[k] * dt;
@@ -574,7 +588,7 @@ fn material_point(
 /// the shear components give the face tractions on the transverse momenta (only between two
 /// cells that both hold strength-bearing material: a gas or void neighbour is a free surface);
 /// the sound speed becomes the longitudinal one, c² + (4/3) G/ρ, mass-weighted.
-fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
+fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
     let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
     let Some(layout) = pc.stress else {
         return;
@@ -621,12 +635,9 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
         sc.s_nn[i] = snn;
         sc.s_hoop[i] = shoop;
         sc.phi[i] = phi;
-        // √(ρ̂ Ĝ) of the strength-bearing material: ρ̂ its density, Ĝ its mean modulus.
-        sc.z_shear[i] = if phi > 0.0 {
-            (m_s / (phi * v) * gv / phi).sqrt()
-        } else {
-            0.0
-        };
+        let _ = m_s;
+        // Ĝ, the strength-bearing material's mean shear modulus.
+        sc.z_shear[i] = if phi > 0.0 { gv / phi } else { 0.0 };
         for t in 0..nt {
             sc.s_nt[t * n + i] = snt[t];
         }
@@ -647,23 +658,31 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial]) {
                 }
             };
             let (vl, vr) = (vel(k - 1), vel(k));
+            let mass_of = |c: usize| -> f64 { (0..nm).map(|q| pc.mass[q * n + c]).sum() };
+            let rho_f =
+                0.5 * (mass_of(k - 1) / pc.cell_volume(k - 1) + mass_of(k) / pc.cell_volume(k));
+            let h = 0.5 * (pc.xf[k + 1] - pc.xf[k - 1]);
             let sc = &mut pc.scratch;
             let (pl, pr) = (sc.phi[k - 1], sc.phi[k]);
-            let (zl, zr) = (sc.z_shear[k - 1], sc.z_shear[k]);
-            if pl > 0.0 && pr > 0.0 && zl + zr > 0.0 {
-                // The acoustic Riemann problem of the shear wave between the two sides'
-                // material stresses: its Z Δv term resists the odd–even mode of the
-                // transverse velocity that a centred mean of the cells' stresses and
-                // velocities cannot see (it grew into row-by-row stripes in an impact run).
-                // The face carries it over the share where solid meets solid, at most the
-                // smaller strength-bearing volume fraction: the plain mean would put half
-                // the solid's traction on a cell holding a sliver of solid in gas,
-                // accelerating and heating that sliver without bound.
+            let g_f = 0.5 * (sc.z_shear[k - 1] + sc.z_shear[k]);
+            if pl > 0.0 && pr > 0.0 && g_f > 0.0 {
+                // The shear wave (ρ ∂v/∂t = ∂τ/∂x, ∂τ/∂t = G ∂v/∂x) by the two-step
+                // Lax–Wendroff (Richtmyer) face values at the half step: with the centred
+                // means alone the explicit update is unstable (it grew into row-by-row
+                // stripes in an impact run); the half-step terms make it second order and
+                // damp the odd–even mode. The traction acts over the share of the face where
+                // solid meets solid, at most the smaller strength-bearing volume fraction:
+                // the plain mean would put half the solid's traction on a cell holding a
+                // sliver of solid in gas, accelerating and heating that sliver without bound.
                 let (tl, tr) = (sc.s_nt[t * n + k - 1] / pl, sc.s_nt[t * n + k] / pr);
-                let zs = zl + zr;
-                let tau = (zr * tl + zl * tr + zl * zr * (vr - vl)) / zs;
+                let tau = 0.5 * (tl + tr) + 0.5 * dt * g_f * (vr - vl) / h;
                 sc.tau[t * nf + k] = pl.min(pr) * tau;
-                sc.v_face[t * nf + k] = (zl * vl + zr * vr + (tr - tl)) / zs;
+                let (fl, fr) = (sc.s_nt[t * n + k - 1], sc.s_nt[t * n + k]);
+                sc.v_face[t * nf + k] = if rho_f > 0.0 {
+                    0.5 * (vl + vr) + 0.5 * dt * (fr - fl) / (rho_f * h)
+                } else {
+                    0.5 * (vl + vr)
+                };
             } else {
                 sc.tau[t * nf + k] = 0.0;
                 sc.v_face[t * nf + k] = 0.5 * (vl + vr);
@@ -686,6 +705,7 @@ fn update_stresses(
     pc: &mut Pencil,
     mats: &[SweepMaterial],
     i: usize,
+    cell_rate: f64,
     dvm: &[f64],
     hoop: f64,
     dt: f64,
@@ -716,16 +736,20 @@ fn update_stresses(
         if !pc.scratch.active[k] || v_old <= 0.0 {
             continue;
         }
-        // The normal strain rate of the material itself: in a split sweep it is the rate of
-        // its own volume change (less the hoop rate in r–z), which in a pure cell equals
-        // (u_r − u_l)/Δx. A solid sharing a cell with gas takes the solid's share of the
-        // volume change from the closure; the cell's rate, mostly the gas's, would work the
-        // solid plastically at the yield stress and heat it without bound (the ejecta rim).
-        l[dir][dir] = if pc.radial {
+        // The normal strain rate of the material: in a pure cell the cell's, (u_r − u_l)/Δx.
+        // In a cell shared with gas it depends on how the two lie: side by side across the
+        // sweep (a sheet along it) both stretch with the cell; one after the other along the
+        // sweep the gas takes the change, as the closure shares it. Without the interface's
+        // orientation at hand the two are blended by the solid's volume fraction φ: a sliver
+        // follows its own volume change (the cell's rate, mostly the gas's, would work it
+        // plastically at yield and heat it without bound), a nearly full cell the cell's.
+        let own = if pc.radial {
             (pc.vol[k] / v_old).ln() / dt - hoop
         } else {
             dvm[m] / (v_old * dt)
         };
+        let phi = pc.scratch.phi[i];
+        l[dir][dir] = phi * cell_rate + (1.0 - phi) * own;
         let grad = VelocityGradient::new(l);
         let pt = material_point(pc, mat, model, m, i);
         for (q, c) in comp.iter_mut().enumerate().take(nc) {
@@ -926,7 +950,7 @@ pub fn sweep(
     primitives(pc, mats, params, &mut stats);
     let strong = pc.stress.is_some() && mats.iter().any(|m| m.strength.is_some());
     if strong {
-        strength_state(pc, mats);
+        strength_state(pc, mats, dt);
     } else {
         pc.scratch.tau.iter_mut().for_each(|t| *t = 0.0);
     }
@@ -1135,7 +1159,15 @@ pub fn sweep(
             } else {
                 0.0
             };
-            update_stresses(pc, mats, i, &dvm[..nm], hoop, dt);
+            update_stresses(
+                pc,
+                mats,
+                i,
+                (ur - ul) / (pc.xf[i + 1] - pc.xf[i]),
+                &dvm[..nm],
+                hoop,
+                dt,
+            );
         }
     }
 

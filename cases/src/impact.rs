@@ -1,0 +1,167 @@
+//! The impact diagnostics of a run with a `[diagnostics]` section: both crater finders, the
+//! three β and the ejecta, one set per history row (history columns in `docs/user-guide/
+//! decks.md`, definitions in `docs/theory/crater.md` and `docs/theory/beta.md`).
+
+use crate::error::CommandError;
+use didymos_amr::CoordSys;
+use didymos_io::deck::DiagnosticsSpec;
+use didymos_physics::diag::{
+    crater_robust, crater_simple, Beta, BetaTally, CraterSize, CraterSpec,
+};
+use didymos_physics::hydro::Level;
+use std::fmt::Write as _;
+
+/// One history row's diagnostics.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct ImpactRow {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Crater depth by the simple finder, m.
+    pub depth_simple: f64,
+    /// Crater diameter by the simple finder, m.
+    pub diameter_simple: f64,
+    /// Crater depth by the robust finder, m.
+    pub depth_robust: f64,
+    /// Crater diameter by the robust finder, m.
+    pub diameter_robust: f64,
+    /// β by the ejecta above the surface plus the boundary flux.
+    pub beta_boundary_flux: f64,
+    /// β by CTH's lost mass × 90th-percentile speed.
+    pub beta_cth_v90: f64,
+    /// β by the upward crossings of the ejecta plane.
+    pub beta_plane_crossing: f64,
+    /// Ejected mass: non-fill mass above the surface moving up plus what left above it, kg
+    /// (per radian in r–z).
+    pub ejected_mass: f64,
+}
+
+/// The diagnostics' state over a run.
+pub struct ImpactDiagnostics {
+    crater: CraterSpec,
+    tally: BetaTally,
+    /// Height of the ejecta plane above the surface, m.
+    pub plane_height: f64,
+    /// The impactor's momentum along the impact axis (magnitude), kg m/s (per radian in r–z).
+    pub impactor_momentum: f64,
+    /// Rows so far.
+    pub rows: Vec<ImpactRow>,
+}
+
+impl ImpactDiagnostics {
+    /// Sets up the diagnostics on the initial state: the impactor is every material that is
+    /// neither target nor fill; its momentum and volume-equivalent radius (the default plane
+    /// height) are taken from `lvl` now. Also sets the boundary budget's planes.
+    pub fn new<const D: usize>(
+        spec: &DiagnosticsSpec,
+        lvl: &mut Level<D>,
+    ) -> Result<Self, CommandError> {
+        if D < 2 {
+            return Err(CommandError::Input(
+                "diagnostics: the crater and β need a 2-D or 3-D mesh".into(),
+            ));
+        }
+        let z = D - 1;
+        let mut target = Vec::new();
+        for name in &spec.target {
+            let m = lvl
+                .materials
+                .iter()
+                .position(|m| &m.name == name)
+                .ok_or_else(|| {
+                    CommandError::Input(format!("diagnostics.target: no material `{name}`"))
+                })?;
+            target.push(m);
+        }
+        let t0 = lvl.totals();
+        let impactor: Vec<usize> = (0..lvl.nmat())
+            .filter(|m| !target.contains(m) && !lvl.materials[*m].background)
+            .collect();
+        let p = t0.momentum[z].abs();
+        if impactor.is_empty() || p.is_nan() || p <= 0.0 {
+            return Err(CommandError::Input(
+                "diagnostics: β needs an impactor (a material that is neither target nor \
+                 background) moving along the last mesh axis at the start"
+                    .into(),
+            ));
+        }
+        let v: f64 = impactor.iter().map(|&m| t0.volume[m]).sum();
+        let radius = match (D, lvl.geom.coord()) {
+            (2, CoordSys::Axisymmetric) => {
+                (3.0 * v * 2.0 * std::f64::consts::PI / (4.0 * std::f64::consts::PI)).cbrt()
+            }
+            (2, _) => (v / std::f64::consts::PI).sqrt(),
+            _ => (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt(),
+        };
+        let plane_height = spec.ejecta_plane.unwrap_or(radius);
+        lvl.budget.set_plane(z, spec.surface);
+        lvl.budget.set_crossing(z, spec.surface + plane_height);
+        let mut crater = CraterSpec::new(target, spec.surface);
+        crater.threshold = spec.threshold;
+        Ok(Self {
+            crater,
+            tally: BetaTally::new(p, spec.surface),
+            plane_height,
+            impactor_momentum: p,
+            rows: Vec::new(),
+        })
+    }
+
+    /// The history header fields this adds (each with a leading comma).
+    pub fn header(s: &mut String) {
+        let _ = write!(
+            s,
+            ",crater_depth_simple[m],crater_diameter_simple[m],crater_depth_robust[m],\
+             crater_diameter_robust[m],ejecta_mass_above_surface[kg],\
+             ejecta_momentum_above_surface[kg*m/s],ejecta_v90[m/s],mass_out_above_surface[kg],\
+             momentum_out_above_surface[kg*m/s],mass_crossing_plane[kg],ejected_mass[kg],\
+             beta_boundary_flux[-],beta_cth_v90[-],beta_plane_crossing[-]"
+        );
+    }
+
+    /// Measures the state now and appends its fields to the history row `s`.
+    pub fn row<const D: usize>(
+        &mut self,
+        s: &mut String,
+        lvl: &Level<D>,
+    ) -> Result<ImpactRow, CommandError> {
+        let err = |e: didymos_physics::diag::CraterError| {
+            CommandError::Failed(format!("crater finder at t = {:e} s: {e}", lvl.time))
+        };
+        let simple: CraterSize = crater_simple(lvl, &self.crater).map_err(err)?;
+        let robust: CraterSize = crater_robust(lvl, &self.crater).map_err(err)?;
+        let b: Beta = self.tally.record(lvl, &lvl.budget);
+        let ejected = b.ejecta.mass + b.mass_out;
+        let _ = write!(
+            s,
+            ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},\
+             {:.9e},{:.9e}",
+            simple.depth,
+            simple.diameter,
+            robust.depth,
+            robust.diameter,
+            b.ejecta.mass,
+            b.ejecta.momentum,
+            b.ejecta.v90,
+            b.mass_out,
+            b.momentum_out,
+            b.plane_mass,
+            ejected,
+            b.boundary_flux,
+            b.cth_v90,
+            b.plane_crossing
+        );
+        let row = ImpactRow {
+            time: lvl.time,
+            depth_simple: simple.depth,
+            diameter_simple: simple.diameter,
+            depth_robust: robust.depth,
+            diameter_robust: robust.diameter,
+            beta_boundary_flux: b.boundary_flux,
+            beta_cth_v90: b.cth_v90,
+            beta_plane_crossing: b.plane_crossing,
+            ejected_mass: ejected,
+        };
+        self.rows.push(row);
+        Ok(row)
+    }
+}
