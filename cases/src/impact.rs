@@ -93,7 +93,8 @@ impl ImpactDiagnostics {
             _ => (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt(),
         };
         let plane_height = spec.ejecta_plane.unwrap_or(radius);
-        lvl.budget.set_plane(z, spec.surface);
+        let fill: Vec<bool> = lvl.materials.iter().map(|m| m.background).collect();
+        lvl.budget.set_plane(z, spec.surface, &fill);
         lvl.budget.set_crossing(z, spec.surface + plane_height);
         let mut crater = CraterSpec::new(target, spec.surface);
         crater.threshold = spec.threshold;

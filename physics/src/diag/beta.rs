@@ -104,8 +104,8 @@ pub struct Beta {
     pub ejecta: Ejecta,
     /// Non-fill mass that has left the mesh above the surface, kg.
     pub mass_out: f64,
-    /// Upward momentum that has left the mesh above the surface (all materials; the fill's
-    /// share is negligible), kg m/s.
+    /// Upward momentum of the non-fill materials that has left the mesh above the surface
+    /// (advected plus the face-pressure impulse on them), kg m/s.
     pub momentum_out: f64,
     /// β by the ejecta above the surface plus the boundary flux, dimensionless.
     pub boundary_flux: f64,
@@ -129,6 +129,8 @@ pub struct BetaTally {
     last_mass_out: f64,
     /// Σ (lost mass since the previous sample) × v90 at the sample, kg m/s.
     lost_momentum: f64,
+    /// v90 at the last sample with ejecta, m/s.
+    last_v90: f64,
     scratch: Vec<(f64, f64)>,
 }
 
@@ -156,10 +158,15 @@ impl BetaTally {
                 .sum();
             (m, pl.out.momentum[z])
         });
-        // CTH: mass lost since the last sample leaves at the ejecta's 90th-percentile speed.
+        // CTH: mass lost since the last sample leaves at the ejecta's 90th-percentile speed;
+        // when none is left above the surface, at the speed of the last sample that had some
+        // (the mass that left was part of those ejecta).
+        if ejecta.mass > 0.0 {
+            self.last_v90 = ejecta.v90;
+        }
         let lost = mass_out - self.last_mass_out;
         if lost > 0.0 {
-            self.lost_momentum += lost * ejecta.v90;
+            self.lost_momentum += lost * self.last_v90;
         }
         self.last_mass_out = self.last_mass_out.max(mass_out);
         let (plane_mass, plane_momentum) = budget.crossing.as_ref().map_or((0.0, 0.0), |c| {

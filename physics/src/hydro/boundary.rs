@@ -98,7 +98,8 @@ pub struct BoundaryBudget {
     pub sides: Vec<SideBudget>,
     /// The mass and momentum out through the parts of the boundary above a plane, when one is
     /// set ([`BoundaryBudget::set_plane`]): what ejecta carry out of the mesh, for the
-    /// momentum-enhancement factor.
+    /// momentum-enhancement factor. Its momentum is that of the materials other than the
+    /// background fill: each face's momentum flux times the non-fill share of its mass flux.
     pub above: Option<PlaneBudget>,
     /// What crossed an interior plane upwards (mass per material; momentum of the materials
     /// other than the background fill), when one is set ([`BoundaryBudget::set_crossing`]):
@@ -122,6 +123,30 @@ impl SideBudget {
         Self {
             mass: vec![0.0; nmat],
             momentum: vec![0.0; dims],
+        }
+    }
+
+    /// As [`SideBudget::add`], the momentum scaled by the non-fill share of the mass flux.
+    fn add_share(&mut self, s: f64, d: usize, f: &FaceFlux, fill: &[bool]) {
+        let all: f64 = f.mass.iter().sum();
+        let solid: f64 = f
+            .mass
+            .iter()
+            .enumerate()
+            .filter(|(m, _)| !fill.get(*m).copied().unwrap_or(false))
+            .map(|(_, x)| x)
+            .sum();
+        let share = if all != 0.0 { solid / all } else { 0.0 };
+        for (a, b) in self.mass.iter_mut().zip(&f.mass) {
+            *a += s * b;
+        }
+        self.momentum[d] += s * share * f.mom_n;
+        let mut t = 0;
+        for e in 0..self.momentum.len() {
+            if e != d {
+                self.momentum[e] += s * share * f.mom_t[t];
+                t += 1;
+            }
         }
     }
 
@@ -150,6 +175,9 @@ pub struct PlaneBudget {
     pub height: f64,
     /// What left above the plane.
     pub out: SideBudget,
+    /// Per material, whether it is the background fill (its momentum is not counted).
+    #[serde(default)]
+    pub fill: Vec<bool>,
 }
 
 impl BoundaryBudget {
@@ -175,15 +203,18 @@ impl BoundaryBudget {
             axis,
             height,
             out: SideBudget::new(self.mass.len(), self.momentum.len()),
+            fill: Vec::new(),
         });
     }
 
-    /// Starts counting what leaves above the plane `x[axis] = height` (m) from now on.
-    pub fn set_plane(&mut self, axis: usize, height: f64) {
+    /// Starts counting what leaves above the plane `x[axis] = height` (m) from now on; `fill`
+    /// marks the background-fill materials, whose momentum is left out.
+    pub fn set_plane(&mut self, axis: usize, height: f64, fill: &[bool]) {
         self.above = Some(PlaneBudget {
             axis,
             height,
             out: SideBudget::new(self.mass.len(), self.momentum.len()),
+            fill: fill.to_vec(),
         });
     }
 
@@ -195,7 +226,7 @@ impl BoundaryBudget {
         self.sides[2 * d + hi as usize].add(s, d, f);
         if let Some(pl) = self.above.as_mut() {
             if centre[pl.axis] > pl.height {
-                pl.out.add(s, d, f);
+                pl.out.add_share(s, d, f, &pl.fill);
             }
         }
         for (a, b) in self.mass.iter_mut().zip(&f.mass) {
