@@ -6,7 +6,7 @@ use crate::error::CommandError;
 use didymos_amr::CoordSys;
 use didymos_io::deck::DiagnosticsSpec;
 use didymos_physics::diag::{
-    crater_robust, crater_simple, Beta, BetaTally, CraterSize, CraterSpec,
+    crater_robust, crater_simple, default_lines, Beta, BetaTally, CraterSize, CraterSpec, Stations,
 };
 use didymos_physics::hydro::Level;
 use std::fmt::Write as _;
@@ -45,6 +45,10 @@ pub struct ImpactDiagnostics {
     pub impactor_momentum: f64,
     /// Rows so far.
     pub rows: Vec<ImpactRow>,
+    /// Peak-pressure stations, recorded every cycle.
+    pub stations: Stations,
+    /// The impact point (on the axis, at the surface), m.
+    pub origin: [f64; 3],
 }
 
 impl ImpactDiagnostics {
@@ -98,12 +102,32 @@ impl ImpactDiagnostics {
         lvl.budget.set_crossing(z, spec.surface + plane_height);
         let mut crater = CraterSpec::new(target, spec.surface);
         crater.threshold = spec.threshold;
+        let mut origin = [0.0; 3];
+        origin[z] = spec.surface;
+        let points = match &spec.stations {
+            Some(pts) => pts
+                .iter()
+                .map(|p| {
+                    let mut x = [0.0; 3];
+                    x[..p.len().min(3)].copy_from_slice(&p[..p.len().min(3)]);
+                    x
+                })
+                .collect(),
+            None => {
+                let o: [f64; D] = std::array::from_fn(|d| origin[d]);
+                default_lines(o, 0.005, 0.05, 10)
+            }
+        };
+        let mut stations = Stations::new(points);
+        stations.record(lvl);
         Ok(Self {
             crater,
             tally: BetaTally::new(p, spec.surface),
             plane_height,
             impactor_momentum: p,
             rows: Vec::new(),
+            stations,
+            origin,
         })
     }
 
@@ -117,6 +141,12 @@ impl ImpactDiagnostics {
              momentum_out_above_surface[kg*m/s],mass_crossing_plane[kg],ejected_mass[kg],\
              beta_boundary_flux[-],beta_cth_v90[-],beta_plane_crossing[-]"
         );
+    }
+
+    /// The stations' table (CSV).
+    pub fn stations_csv<const D: usize>(&self) -> String {
+        let o: [f64; D] = std::array::from_fn(|d| self.origin[d]);
+        self.stations.csv(o)
     }
 
     /// Measures the state now and appends its fields to the history row `s`.

@@ -381,6 +381,9 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
                 )));
             }
         };
+        if let Some(d) = impact.as_mut() {
+            d.stations.record(&lvl);
+        }
         cell_updates += lvl
             .blocks
             .iter()
@@ -435,6 +438,9 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         100.0 * shares[3]
     );
     write_bytes(&dir.join("history.csv"), history.as_bytes())?;
+    if let Some(d) = &impact {
+        write_bytes(&dir.join("stations.csv"), d.stations_csv::<D>().as_bytes())?;
+    }
     fieldplot::write_fields(&lvl, &dir.join("fields.png"))?;
     let summary = RunSummary {
         name: deck.run.name.clone(),

@@ -66,7 +66,14 @@ pub(crate) struct DiagnosticsInput {
     pub(crate) threshold: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::length::deserialize")]
     pub(crate) ejecta_plane: Option<f64>,
+    #[serde(default)]
+    pub(crate) stations: Option<Vec<PointInput>>,
 }
+
+/// A point: one length per mesh axis.
+#[derive(Debug, Deserialize)]
+#[serde(transparent)]
+pub(crate) struct PointInput(#[serde(deserialize_with = "lengths")] pub(crate) Vec<f64>);
 
 /// `[amr]` as written.
 #[derive(Debug, Default, Deserialize)]

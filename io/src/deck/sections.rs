@@ -1435,6 +1435,11 @@ pub struct DiagnosticsSpec {
     /// non-fill material at the start; written out on reading only when given).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ejecta_plane: Option<f64>,
+    /// Peak-pressure stations, one point (m, one coordinate per mesh axis) each (default: ten
+    /// points 0.5–5 cm below the impact point on the axis and ten on the 45° line, as in the
+    /// code comparison; written out on reading only when given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stations: Option<Vec<Vec<f64>>>,
 }
 
 /// Reads and checks `[diagnostics]`.
@@ -1505,10 +1510,32 @@ pub(super) fn diagnostics(
             ));
         }
     }
+    let stations = match d.stations {
+        None => None,
+        Some(points) => {
+            let dims = mesh.map_or(0, |m| m.lo.len());
+            let mut out = Vec::with_capacity(points.len());
+            for (k, p) in points.into_iter().enumerate() {
+                if dims > 0 && p.0.len() != dims {
+                    return Err(ctx.value_error(
+                        DeckErrorKind::WrongType,
+                        &base.key("stations").index(k),
+                        format!(
+                            "expected a point with {dims} coordinates (one per mesh axis), got {}",
+                            p.0.len()
+                        ),
+                    ));
+                }
+                out.push(p.0);
+            }
+            Some(out)
+        }
+    };
     Ok(Some(DiagnosticsSpec {
         surface: d.surface,
         target: d.target,
         threshold,
         ejecta_plane: d.ejecta_plane,
+        stations,
     }))
 }
