@@ -196,3 +196,87 @@ impl ImpactDiagnostics {
         Ok(row)
     }
 }
+
+impl ImpactDiagnostics {
+    /// Writes `impact.png`: crater depth and diameter by both finders, β by its three
+    /// definitions against time, and the stations' peak pressure against distance.
+    pub fn write_plot<const D: usize>(
+        &self,
+        path: &std::path::Path,
+        title: &str,
+    ) -> Result<(), crate::plot::PlotError> {
+        use crate::plot::{write_panels, Panel, Series};
+        let us = |r: &ImpactRow| r.time * 1e6;
+        let series = |label: &str, f: &dyn Fn(&ImpactRow) -> f64| Series {
+            label: label.into(),
+            points: self.rows.iter().map(|r| (us(r), f(r))).collect(),
+            markers: false,
+        };
+        let o: [f64; D] = std::array::from_fn(|d| self.origin[d]);
+        let z = D - 1;
+        let mut vertical = Vec::new();
+        let mut diagonal = Vec::new();
+        for (k, x) in self.stations.points.iter().enumerate() {
+            let p = self.stations.peak[k];
+            if !p.is_finite() {
+                continue;
+            }
+            let dx = x[0] - o[0];
+            let dz = o[z] - x[z];
+            let pt = (100.0 * dx.hypot(dz), p / 1e9);
+            if dx.abs() < 1e-12 {
+                vertical.push(pt);
+            } else {
+                diagonal.push(pt);
+            }
+        }
+        let panels = [
+            Panel {
+                title: "crater depth".into(),
+                x_label: "time [µs]".into(),
+                y_label: "depth [cm]".into(),
+                series: vec![
+                    series("simple", &|r| 100.0 * r.depth_simple),
+                    series("robust", &|r| 100.0 * r.depth_robust),
+                ],
+            },
+            Panel {
+                title: "crater diameter".into(),
+                x_label: "time [µs]".into(),
+                y_label: "diameter [cm]".into(),
+                series: vec![
+                    series("simple", &|r| 100.0 * r.diameter_simple),
+                    series("robust", &|r| 100.0 * r.diameter_robust),
+                ],
+            },
+            Panel {
+                title: "momentum enhancement β".into(),
+                x_label: "time [µs]".into(),
+                y_label: "β [-]".into(),
+                series: vec![
+                    series("boundary flux", &|r| r.beta_boundary_flux),
+                    series("CTH lost mass × v90", &|r| r.beta_cth_v90),
+                    series("plane crossing", &|r| r.beta_plane_crossing),
+                ],
+            },
+            Panel {
+                title: "peak pressure at the stations".into(),
+                x_label: "distance from the impact point [cm]".into(),
+                y_label: "peak pressure [GPa]".into(),
+                series: vec![
+                    Series {
+                        label: "below the impact point".into(),
+                        points: vertical,
+                        markers: true,
+                    },
+                    Series {
+                        label: "45° line".into(),
+                        points: diagonal,
+                        markers: true,
+                    },
+                ],
+            },
+        ];
+        write_panels(path, title, &panels, 2)
+    }
+}

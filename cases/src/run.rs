@@ -440,6 +440,8 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     write_bytes(&dir.join("history.csv"), history.as_bytes())?;
     if let Some(d) = &impact {
         write_bytes(&dir.join("stations.csv"), d.stations_csv::<D>().as_bytes())?;
+        d.write_plot::<D>(&dir.join("impact.png"), &deck.run.name)
+            .map_err(|e| CommandError::Failed(e.to_string()))?;
     }
     fieldplot::write_fields(&lvl, &dir.join("fields.png"))?;
     let summary = RunSummary {
