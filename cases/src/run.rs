@@ -14,6 +14,7 @@ use didymos_physics::hydro::{
 };
 use didymos_physics::state;
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -363,6 +364,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     history.push('\n');
     let mut next_history = history_dt;
     let mut last_log = Instant::now();
+    let progress_bar = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut cell_updates = 0.0f64;
     let _run_span = tracing::info_span!("run", name = %deck.run.name).entered();
     while lvl.time < t_end {
@@ -407,10 +409,31 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             history.push('\n');
             next_history += history_dt;
         }
-        if last_log.elapsed().as_secs_f64() > 5.0 {
+        // On a terminal a progress line redrawn in place five times a second; otherwise (a
+        // log file, a batch job) a plain log line every 5 s.
+        let every = if progress_bar { 0.2 } else { 5.0 };
+        if last_log.elapsed().as_secs_f64() > every {
             last_log = Instant::now();
             let el = started.elapsed().as_secs_f64();
             let eta = el * (t_end - lvl.time) / lvl.time.max(1e-300);
+            if progress_bar {
+                let cells: u64 = lvl.blocks.iter().map(|b| b.interior.num_cells()).sum();
+                let frac = (lvl.time / t_end).clamp(0.0, 1.0);
+                let filled = (frac * 30.0) as usize;
+                let _ = write!(
+                    std::io::stderr(),
+                    "\r[{}{}] {:5.1} %  t {:.3e} s  cycle {}  cells {}  wall {:.0} s  eta {:.0} s ",
+                    "#".repeat(filled),
+                    ".".repeat(30 - filled),
+                    100.0 * frac,
+                    lvl.time,
+                    lvl.cycle,
+                    cells,
+                    el,
+                    eta
+                );
+                continue;
+            }
             tracing::info!(
                 "t = {:.4e} s ({:.1} %), cycle {}, dt {:.3e} s, wall {:.0} s, eta {:.0} s",
                 lvl.time,
@@ -421,6 +444,9 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
                 eta
             );
         }
+    }
+    if progress_bar {
+        let _ = writeln!(std::io::stderr());
     }
     let wall = started.elapsed().as_secs_f64();
     let t1 = lvl.totals();
