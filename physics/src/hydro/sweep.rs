@@ -988,12 +988,21 @@ pub fn sweep(
             // geometric part u/r̄ (r̄ the cell's centroid; a ghost mirrored across the axis has
             // −r̄ and −u, the same ratio).
             let mut div = s.du[i] / h;
+            // With strength `p` is p − s_nn, whose rate is −(K + 4G/3) ∂u/∂r − (K − 2G/3) u/r
+            // in a radial sweep (ρc² = K + 4G/3 there): the geometric part is softer by 2G.
+            let mut geo = 0.0;
             if pc.radial {
-                div += s.u[i] / s.cen[i];
+                geo = s.u[i] / s.cen[i];
             }
             let off = if side > 0.0 { s.off_hi[i] } else { s.off_lo[i] };
             let ut = -(s.dp[i] / h) / rho;
-            let pt = -rho * c2 * div;
+            let pt = if strong && geo != 0.0 {
+                div += geo;
+                -rho * c2 * div + 2.0 * s.phi[i] * s.z_shear[i] * geo
+            } else {
+                div += geo;
+                -rho * c2 * div
+            };
             FaceState {
                 rho: s.rho[i],
                 u: s.u[i] + off * s.du[i] + 0.5 * dt * ut,
@@ -1064,10 +1073,20 @@ pub fn sweep(
             // (cΔt/r)² per step, which doubles the axis velocity of a homologous expansion.
             let s = &pc.scratch;
             let h = pc.xf[i + 1] - pc.xf[i];
-            let div = s.du[i] / h + s.u[i] / s.cen[i];
-            let p_half = s.p[i] - 0.5 * dt * s.rho[i] * s.c[i] * s.c[i] * div;
-            let hoop = if strong { s.s_nn[i] - s.s_hoop[i] } else { 0.0 };
-            p_new += dt * (p_half + hoop) * (ar - al);
+            let (dudr, u_r) = (s.du[i] / h, s.u[i] / s.cen[i]);
+            let rc2 = s.rho[i] * s.c[i] * s.c[i];
+            let sigma_half = if strong {
+                // p − s_θθ at the half step: with K + 4G/3 = ρc_L² and G the cell's modulus
+                // (the volume-fraction-weighted sum that moves the cell deviator),
+                // d(p − s_θθ)/dt = −(K − 2G/3) ∂u/∂r − (K + 4G/3) u/r. Advancing it with
+                // ρc_L² ∇·u instead, as for p − s_rr, errs by G Δt ∂u/∂r, which the hoop
+                // term's 1/r magnifies next to the axis.
+                let g = s.phi[i] * s.z_shear[i];
+                s.p[i] + s.s_nn[i] - s.s_hoop[i] - 0.5 * dt * ((rc2 - 2.0 * g) * dudr + rc2 * u_r)
+            } else {
+                s.p[i] - 0.5 * dt * rc2 * (dudr + u_r)
+            };
+            p_new += dt * sigma_half * (ar - al);
         }
         // Shear tractions on the transverse momenta, and their work.
         let mut shear_work = 0.0;
