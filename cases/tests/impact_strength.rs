@@ -15,9 +15,9 @@
 //!   which never takes momentum off, does not fall;
 //! - mass and energy close with the boundary budget (the run helper's bars).
 //!
-//! Measured (2 threads, 29 s): robust depth 1.18 cm at 15 µs, 1.14 at 24 µs, 1.17 at 60 µs;
-//! diameter 2.18 cm at 24 µs, 2.23 at 60 µs; β (boundary flux) peaks at 1.690 at 12 µs and is
-//! 1.639 at 60 µs (minimum 1.628 at 45 µs); plane-crossing β 1.531 at 60 µs.
+//! Measured (2 threads, about 30 s): robust depth 1.19 cm at 15 µs, 1.15 at 24 µs, 1.19 at
+//! 60 µs; diameter 2.06 / 2.15 / 2.18 cm; β (boundary flux) peaks at 1.666 at 11.7 µs and is
+//! 1.603 at 60 µs; plane-crossing β 1.499, CTH variant 1.394 at 60 µs.
 
 use std::path::Path;
 

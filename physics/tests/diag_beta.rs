@@ -67,13 +67,25 @@ fn column() -> Level<2> {
 #[test]
 fn beta_of_a_rising_slab_is_exact_by_all_three_definitions() {
     let mut lvl = column();
-    lvl.paint(1, RHO_FILL, P / ((GAMMA - 1.0) * RHO_FILL), [0.0, V, 0.0], &|_, _| 1.0);
+    lvl.paint(
+        1,
+        RHO_FILL,
+        P / ((GAMMA - 1.0) * RHO_FILL),
+        [0.0, V, 0.0],
+        &|_, _| 1.0,
+    );
     // The slab: 0.105 m < z < 0.145 m, between the surface and the plane (cell faces every
     // 6.25 mm, so its ends sit inside cells: mixed cells at both ends).
     let slab = |lo: [f64; 3], hi: [f64; 3]| {
         ((hi[1].min(0.145) - lo[1].max(0.105)) / (hi[1] - lo[1])).clamp(0.0, 1.0)
     };
-    lvl.paint(0, RHO_SLAB, P / ((GAMMA - 1.0) * RHO_SLAB), [0.0, V, 0.0], &slab);
+    lvl.paint(
+        0,
+        RHO_SLAB,
+        P / ((GAMMA - 1.0) * RHO_SLAB),
+        [0.0, V, 0.0],
+        &slab,
+    );
     let t0 = lvl.totals();
     let mv = t0.mass[0] * V;
     let p_imp = 2.0 * mv; // any impactor momentum: the exact β is 1.5
@@ -100,9 +112,19 @@ fn beta_of_a_rising_slab_is_exact_by_all_three_definitions() {
          cycles straddling the top), CTH {:.15}, plane {:.15}; mass out {:.6e} of {:.6e}",
         b.boundary_flux, b.cth_v90, b.plane_crossing, b.mass_out, t0.mass[0]
     );
-    assert!(straddled > 10, "the slab straddled the top in {straddled} cycles");
-    assert!(worst_mid < 1e-9, "boundary-flux β off by {worst_mid:e} while crossing");
-    assert!(b.ejecta.mass < 1e-12 * t0.mass[0], "slab left: {:e}", b.ejecta.mass);
+    assert!(
+        straddled > 10,
+        "the slab straddled the top in {straddled} cycles"
+    );
+    assert!(
+        worst_mid < 1e-9,
+        "boundary-flux β off by {worst_mid:e} while crossing"
+    );
+    assert!(
+        b.ejecta.mass < 1e-12 * t0.mass[0],
+        "slab left: {:e}",
+        b.ejecta.mass
+    );
     assert!((b.mass_out - t0.mass[0]).abs() < 1e-12 * t0.mass[0]);
     assert!((b.plane_mass - t0.mass[0]).abs() < 1e-12 * t0.mass[0]);
     for (name, beta) in [
