@@ -4,5 +4,6 @@
 pub mod atomic;
 pub mod deck;
 pub mod h5table;
+pub mod plotfile;
 
 pub use deck::{Deck, DeckError};
