@@ -7,6 +7,7 @@ use crate::impact::{ImpactDiagnostics, ImpactRow};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_io::atomic::write_bytes;
 use didymos_io::deck::{BoundarySide, Deck, Region};
+use didymos_io::plotfile::{plotfile_path, write_plotfile, PlotMeta};
 use didymos_physics::eos::Eos;
 use didymos_physics::hydro::{
     Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel,
@@ -50,6 +51,10 @@ pub struct RunSummary {
     /// Energy the background fill's temperature floor added less what its speed caps removed,
     /// as a fraction of the initial total energy (decision note 0010).
     pub fill_energy_fraction: f64,
+    /// Plotfiles written.
+    pub plotfiles: u32,
+    /// Wall time spent writing them, s.
+    pub plotfile_seconds: f64,
     /// The impact diagnostics at the end, with a `[diagnostics]` section.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub impact: Option<ImpactSummary>,
@@ -351,6 +356,24 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         None => None,
     };
     let history_dt = deck.output.history_interval.unwrap_or(t_end / 200.0);
+    let plot_meta = PlotMeta {
+        run_name: deck.run.name.clone(),
+        compress: false,
+    };
+    let plot_dt = deck.output.plot_interval.unwrap_or(f64::INFINITY);
+    let mut plot_n = 0u32;
+    let mut plot_seconds = 0.0;
+    let mut write_plot = |lvl: &Level<D>, n: &mut u32| -> Result<(), CommandError> {
+        let _span = tracing::debug_span!("plotfile").entered();
+        let st = write_plotfile(&plotfile_path(&dir, *n), lvl, &plot_meta)
+            .map_err(|e| CommandError::Failed(format!("plotfile: {e}")))?;
+        plot_seconds += st.seconds;
+        *n += 1;
+        Ok(())
+    };
+    write_plot(&lvl, &mut plot_n)?;
+    let mut next_plot = plot_dt;
+    let mut plotted_at = lvl.time;
     let mut history = String::new();
     history_header(&mut history, &lvl);
     if impact.is_some() {
@@ -374,6 +397,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
                 // Keep what was learned: the history so far and a plot of the last good state.
                 let _ = write_bytes(&dir.join("history.csv"), history.as_bytes());
                 let _ = fieldplot::write_fields(&lvl, &dir.join("fields_failed.png"));
+                let _ = write_plotfile(&dir.join("plt_failed.vtkhdf"), &lvl, &plot_meta);
                 let cell = &e.cell;
                 return Err(CommandError::Failed(format!(
                     "the run went non-physical: {e}; history and a plot of the last state are in {} \
@@ -408,6 +432,11 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             }
             history.push('\n');
             next_history += history_dt;
+        }
+        if lvl.time >= next_plot * (1.0 - 1e-12) {
+            write_plot(&lvl, &mut plot_n)?;
+            plotted_at = lvl.time;
+            next_plot += plot_dt;
         }
         // On a terminal a progress line redrawn in place five times a second; otherwise (a
         // log file, a batch job) a plain log line every 5 s.
@@ -448,6 +477,10 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     if progress_bar {
         let _ = writeln!(std::io::stderr());
     }
+    if plotted_at < lvl.time {
+        write_plot(&lvl, &mut plot_n)?;
+    }
+    drop(write_plot);
     let wall = started.elapsed().as_secs_f64();
     let t1 = lvl.totals();
     let (mass_error, energy_error) = lvl.closure_errors(&t0, &t1);
@@ -485,6 +518,8 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         dt_limit_shares: shares,
         mass_out: lvl.budget.mass.clone(),
         fill_energy_fraction: lvl.budget.fill_energy / t0.energy().abs().max(1e-300),
+        plotfiles: plot_n,
+        plotfile_seconds: plot_seconds,
         impact: impact.as_ref().and_then(|d| {
             let last = *d.rows.last()?;
             let max = d

@@ -300,10 +300,14 @@ pub struct OutputSpec {
     /// end time).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub history_interval: Option<f64>,
-    /// Simulated time between field-plot snapshots, s (default: none, only the final state).
+    /// Simulated time between plotfiles, s (default: `end_time / 20` when the run has an end
+    /// time; a plotfile is also written at the start and at the end).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plot_interval: Option<f64>,
 }
+
+/// Number of plotfile intervals over a run when `plot_interval` is not given.
+pub const DEFAULT_PLOTFILES: f64 = 20.0;
 
 /// Number of history rows over a run when `history_interval` is not given.
 pub const DEFAULT_HISTORY_ROWS: f64 = 200.0;
@@ -1146,7 +1150,9 @@ pub(super) fn output(
         history_interval: o
             .history_interval
             .or_else(|| run.end_time.map(|t| t / DEFAULT_HISTORY_ROWS)),
-        plot_interval: o.plot_interval,
+        plot_interval: o
+            .plot_interval
+            .or_else(|| run.end_time.map(|t| t / DEFAULT_PLOTFILES)),
     })
 }
 
