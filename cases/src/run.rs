@@ -480,7 +480,6 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     if plotted_at < lvl.time {
         write_plot(&lvl, &mut plot_n)?;
     }
-    drop(write_plot);
     let wall = started.elapsed().as_secs_f64();
     let t1 = lvl.totals();
     let (mass_error, energy_error) = lvl.closure_errors(&t0, &t1);
