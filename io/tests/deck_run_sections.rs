@@ -347,7 +347,8 @@ fn planar_and_one_d_decks_take_their_defaults() {
     assert_eq!(d.output.directory.as_deref(), Some("runs/blast"));
     // 1 us = 1e-6 s (given, not end_time / 200).
     assert!(rel(d.output.history_interval.unwrap_or(f64::NAN), 1e-6) < 1e-15);
-    assert_eq!(d.output.plot_interval, None);
+    // Not given: end_time / 20 (1 ms / 20).
+    assert!(rel(d.output.plot_interval.unwrap_or(f64::NAN), 5e-5) < 1e-15);
 
     let d = parse("decks/noh.toml", NOH_1D, &[]);
     assert_eq!(d.dimension(), Some(1));
@@ -1012,8 +1013,13 @@ fn hydro_output_and_material_errors() {
     let hydro = |line: &str| section("[hydro]\n", line);
     let output = |line: &str| section("[output]\n", line);
     let amr = |line: &str| section("[amr]\n", line);
+    let diag = |line: &str| section("[diagnostics]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 20] = [
+    let cases: [(String, K, u32, &str, &str); 24] = [
+        (diag("target = [\"rock\"]\nsurface = \"1 cm\"\n"), K::UnknownMaterial, 11, "diagnostics.target[0]", "no material named `rock`"),
+        (diag("threshold = 1.5\ntarget = [\"al\"]\nsurface = \"1 cm\"\n"), K::Unphysical, 13, "diagnostics.threshold", "expected a volume fraction in (0, 1), got 1.5"),
+        (diag("surface = \"3 cm\"\ntarget = [\"al\"]\n"), K::Unphysical, 11, "diagnostics.surface", "expected a height inside the mesh, 0 to 0.02 m along its last axis, got 0.03 m"),
+        (diag("stations = [[0, 0, 0]]\ntarget = [\"al\"]\nsurface = \"1 cm\"\n"), K::WrongType, 13, "diagnostics.stations[0]", "expected a point with 2 coordinates (one per mesh axis), got 3"),
         (hydro("cfl = 1.0\n"), K::Unphysical, 7, "hydro.cfl", "expected a Courant number in (0, 1), got 1"),
         (hydro("max_volume_change = 1.5\n"), K::Unphysical, 21, "hydro.max_volume_change", "in (0, 1), got 1.5"),
         (hydro("dt_growth = 0.9\n"), K::Unphysical, 13, "hydro.dt_growth", "growth factor ≥ 1, got 0.9"),
