@@ -2,6 +2,7 @@
 //! file formats written by runs.
 
 pub mod atomic;
+pub mod checkpoint;
 pub mod deck;
 pub mod h5table;
 

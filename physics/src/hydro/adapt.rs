@@ -8,7 +8,7 @@
 //! Berger & Colella (1989), J. Comput. Phys. 82, 64, for the structured AMR cycle; Löhner
 //! (1987), Comput. Methods Appl. Mech. Eng. 61, 323, for the estimator.
 
-use super::level::{BlockState, Level};
+use super::level::{BlockState, Level, RestoreError};
 use didymos_amr::tagging::{
     decide_block, dilate_tags, max_level_for_block, tag_lohner, tag_material_interfaces,
     tag_material_present, tag_mixed_cells, tag_normalized_gradient, tag_regions, BlockAction,
@@ -402,5 +402,74 @@ impl<const D: usize> Adaptor<D> {
     pub fn leaves(&self) -> Vec<BlockId<D>> {
         let l = self.tree.leaves();
         self.order.iter().map(|&i| l[i]).collect()
+    }
+}
+
+/// What of an [`Adaptor`] evolves: its tree's leaves, in the level's block order (the Morton
+/// order the adaptor keeps). The tagging and the per-block decision keep no history from one
+/// regrid to the next, so with the level's snapshot this makes the next [`Adaptor::adapt`]
+/// that of the run it was taken from. The settings, regions and criteria come from the deck;
+/// `base_blocks`, `block_size` and `max_level` are kept to check the adaptor restored into.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AdaptorSnapshot<const D: usize> {
+    /// Root blocks per axis.
+    pub base_blocks: IntVect<D>,
+    /// Cells per block per axis.
+    pub block_size: IntVect<D>,
+    /// Deepest level allowed.
+    pub max_level: u32,
+    /// The leaves, in the level's block order.
+    pub leaves: Vec<BlockId<D>>,
+}
+
+impl<const D: usize> Adaptor<D> {
+    /// A snapshot of the tree (see [`AdaptorSnapshot`]).
+    pub fn snapshot(&self) -> AdaptorSnapshot<D> {
+        AdaptorSnapshot {
+            base_blocks: self.tree.base_blocks(),
+            block_size: self.tree.block_size(),
+            max_level: self.tree.max_level(),
+            leaves: self.leaves(),
+        }
+    }
+
+    /// Replaces the tree by that of snapshot `s`, taken of an adaptor built from the same
+    /// deck, and checks that `lvl` (restored first, [`Level::restore`]) holds the same blocks
+    /// in the same order. On error the adaptor is left as it was.
+    pub fn restore(&mut self, s: AdaptorSnapshot<D>, lvl: &Level<D>) -> Result<(), RestoreError> {
+        let mine = (
+            self.tree.base_blocks(),
+            self.tree.block_size(),
+            self.tree.max_level(),
+        );
+        if (s.base_blocks, s.block_size, s.max_level) != mine {
+            return Err(RestoreError::Mismatch {
+                what: "block tree (root blocks, block size, maximum level)",
+                snapshot: format!(
+                    "{:?}, {:?}, {}",
+                    s.base_blocks.0, s.block_size.0, s.max_level
+                ),
+                run: format!("{:?}, {:?}, {}", mine.0 .0, mine.1 .0, mine.2),
+            });
+        }
+        let tree =
+            BlockTree::from_leaves(s.base_blocks, s.block_size, s.max_level, s.leaves.clone())
+                .map_err(|e| RestoreError::Invalid(format!("block tree: {e}")))?;
+        let old_tree = std::mem::replace(&mut self.tree, tree);
+        let old_order = std::mem::take(&mut self.order);
+        self.set_order();
+        let problem = if self.leaves() != s.leaves {
+            Some("the leaves are not in the tree's Morton order")
+        } else if lvl.leaves() != self.ordered_leaves() {
+            Some("the level's blocks are not the tree's leaves in its order")
+        } else {
+            None
+        };
+        if let Some(p) = problem {
+            self.tree = old_tree;
+            self.order = old_order;
+            return Err(RestoreError::Invalid(p.into()));
+        }
+        Ok(())
     }
 }

@@ -2405,7 +2405,7 @@ fn gather_fraction_blocks<const D: usize>(
 }
 
 /// Conserved totals over the interior of a level.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Totals {
     /// Mass per material, kg.
     pub mass: Vec<f64>,
@@ -2449,5 +2449,360 @@ impl Totals {
     /// Total energy, J.
     pub fn energy(&self) -> f64 {
         self.internal.iter().sum::<f64>() + self.kinetic
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snapshots for checkpoints and restart
+// ---------------------------------------------------------------------------------------------
+
+/// The interior of one block as a snapshot holds it: the arrays of [`BlockState`] over the
+/// interior cells only (axis 0 fastest, components as in [`BlockState`]: momentum
+/// `D × ni`, volume, mass and internal energy `nmat × ni`, advected fields
+/// `nmat × nextra × ni`, with `ni` the interior's cell count).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BlockSnapshot<const D: usize> {
+    /// Refinement level (0 the coarsest).
+    pub level: u32,
+    /// Block index on its level's block lattice (the block covers cells
+    /// `index·block … (index + 1)·block − 1` of its level).
+    pub index: IntVect<D>,
+    /// Momentum, kg m/s (per radian in r–z).
+    pub mom: Vec<f64>,
+    /// Material volume, m³.
+    pub vol: Vec<f64>,
+    /// Material mass, kg.
+    pub mass: Vec<f64>,
+    /// Material internal energy, J.
+    pub ie: Vec<f64>,
+    /// Advected per-material intensive fields (units of [`crate::state::extra_fields`]).
+    pub extra: Vec<f64>,
+}
+
+/// Everything of a [`Level`] that evolves, enough for the next cycles to be bitwise those of
+/// the run it was taken from: the blocks' interior state in storage order, the clock, the
+/// time-step history, the limit tallies, the boundary budget (with its per-side, above-plane
+/// and plane-crossing parts) and the phase wall times. Ghost cells are not kept: every read
+/// of a ghost cell is preceded by a fill in the same phase (each sweep fills what it reads, the
+/// tagging and the regrid fill all), and a full fill is a function of the interiors and the
+/// time only, so [`Level::restore`] refills them. What the deck defines (geometry, materials
+/// and their models, boundaries, scheme settings, an inflow function) is not in it; the fields
+/// `coord` … `materials` are kept to check that the level restored into is built alike.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LevelSnapshot<const D: usize> {
+    /// Coordinate system of the mesh.
+    pub coord: CoordSys,
+    /// Low corner of the domain, m.
+    pub lo: Vec<f64>,
+    /// High corner of the domain, m.
+    pub hi: Vec<f64>,
+    /// Level-0 cells per axis.
+    pub cells: IntVect<D>,
+    /// Cells per block per axis.
+    pub block_shape: IntVect<D>,
+    /// Material names, in order.
+    pub materials: Vec<String>,
+    /// Advected fields per material.
+    pub nextra: usize,
+    /// The blocks, in the level's storage order.
+    pub blocks: Vec<BlockSnapshot<D>>,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Cycles taken.
+    pub cycle: u64,
+    /// Last time step, s.
+    pub dt_last: f64,
+    /// Largest relative volume change in the last cycle.
+    pub last_volume_change: f64,
+    /// What crossed the boundary (and the planes) so far.
+    pub budget: BoundaryBudget,
+    /// Cycles each time-step limit set the step.
+    pub dt_limit_counts: [u64; 4],
+    /// Wall time per phase so far, s: ghost fill, sweeps, flux correction, regrid.
+    pub phase_seconds: [f64; 4],
+}
+
+/// Why a snapshot cannot be restored into a level.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RestoreError {
+    /// The level was built differently from the one the snapshot was taken of.
+    #[error("the snapshot's {what} ({snapshot}) differs from this run's ({run})")]
+    Mismatch {
+        /// What differs.
+        what: &'static str,
+        /// The snapshot's value.
+        snapshot: String,
+        /// The level's value.
+        run: String,
+    },
+    /// The snapshot contradicts itself (array lengths, blocks outside the domain, a mesh that
+    /// does not tile the domain or is not 2:1 balanced).
+    #[error("the snapshot is inconsistent: {0}")]
+    Invalid(String),
+}
+
+/// Starting offsets (in the ghosted storage of `b`) of the interior's rows along axis 0, in
+/// the order of the interior's cells; each row holds `b.interior.shape()[0]` cells.
+fn interior_rows<const D: usize>(b: &BlockState<D>) -> impl Iterator<Item = usize> + '_ {
+    let lo = b.interior.lo();
+    let mut hi = b.interior.hi();
+    hi.0[0] = lo.0[0] + 1;
+    IndexBox::new(lo, hi).cells().map(|c| b.index(c))
+}
+
+/// The index of block `b` on its level's lattice of blocks of `shape` cells.
+fn block_index<const D: usize>(b: &BlockState<D>, shape: IntVect<D>) -> IntVect<D> {
+    IntVect::new(std::array::from_fn(|d| b.interior.lo().0[d] / shape.0[d]))
+}
+
+impl<const D: usize> BlockState<D> {
+    /// `ncomp` components of `field` over the interior, in snapshot order.
+    fn interior_of(&self, field: &[f64], ncomp: usize) -> Vec<f64> {
+        let n = self.ncell();
+        let row = self.interior.shape().0[0] as usize;
+        let mut out = Vec::with_capacity(ncomp * self.interior.num_cells() as usize);
+        for k in 0..ncomp {
+            for start in interior_rows(self) {
+                out.extend_from_slice(&field[k * n + start..k * n + start + row]);
+            }
+        }
+        out
+    }
+
+    /// Writes `values` (snapshot order, one component after another) into the interior of
+    /// `field`, whose rows start at `rows` (`row` cells each; `n` cells per component).
+    fn set_interior(field: &mut [f64], values: &[f64], rows: &[usize], row: usize, n: usize) {
+        let ni = rows.len() * row;
+        for (k, comp) in values.chunks_exact(ni).enumerate() {
+            for (r, &start) in rows.iter().enumerate() {
+                let o = k * n + start;
+                field[o..o + row].copy_from_slice(&comp[r * row..(r + 1) * row]);
+            }
+        }
+    }
+}
+
+impl<const D: usize> Level<D> {
+    /// A snapshot of everything that evolves (see [`LevelSnapshot`]).
+    pub fn snapshot(&self) -> LevelSnapshot<D> {
+        let (nm, nx) = (self.nmat(), self.nextra);
+        let bs = self.block_shape;
+        let blocks = self
+            .blocks
+            .par_iter()
+            .map(|b| BlockSnapshot {
+                level: b.level,
+                index: block_index(b, bs),
+                mom: b.interior_of(&b.mom, D),
+                vol: b.interior_of(&b.vol, nm),
+                mass: b.interior_of(&b.mass, nm),
+                ie: b.interior_of(&b.ie, nm),
+                extra: b.interior_of(&b.extra, nm * nx),
+            })
+            .collect();
+        let p = self.phase_seconds;
+        LevelSnapshot {
+            coord: self.geom.coord(),
+            lo: self.geom.lo().to_vec(),
+            hi: self.geom.hi().to_vec(),
+            cells: self.geom.domain(0).shape(),
+            block_shape: bs,
+            materials: self.materials.iter().map(|m| m.name.clone()).collect(),
+            nextra: nx,
+            blocks,
+            time: self.time,
+            cycle: self.cycle,
+            dt_last: self.dt_last,
+            last_volume_change: self.last_volume_change,
+            budget: self.budget.clone(),
+            dt_limit_counts: self.dt_limit_counts,
+            phase_seconds: [p.ghost_fill, p.sweeps, p.flux_correction, p.regrid],
+        }
+    }
+
+    /// Replaces the mesh and the state by those of snapshot `s`, taken of a level built from
+    /// the same deck (same geometry, block shape, materials and advected fields; this level's
+    /// current mesh and state do not matter), then rebuilds the ghost-exchange plan and fills
+    /// the ghost cells. Install an inflow function ([`Level::set_inflow_function`]) and the
+    /// budget planes before: the snapshot's budget replaces the level's. On error the level
+    /// is left as it was.
+    pub fn restore(&mut self, s: LevelSnapshot<D>) -> Result<(), RestoreError> {
+        let (nm, nx) = (self.nmat(), self.nextra);
+        let mismatch = |what, snapshot: String, run: String| {
+            Err(RestoreError::Mismatch {
+                what,
+                snapshot,
+                run,
+            })
+        };
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        if s.coord != self.geom.coord() {
+            return mismatch(
+                "coordinate system",
+                format!("{:?}", s.coord),
+                format!("{:?}", self.geom.coord()),
+            );
+        }
+        let (lo, hi) = (self.geom.lo(), self.geom.hi());
+        if bits(&s.lo) != bits(&lo) || bits(&s.hi) != bits(&hi) {
+            return mismatch(
+                "domain",
+                format!("{:?} – {:?} m", s.lo, s.hi),
+                format!("{lo:?} – {hi:?} m"),
+            );
+        }
+        let cells = self.geom.domain(0).shape();
+        if s.cells != cells {
+            return mismatch(
+                "base mesh",
+                format!("{:?}", s.cells.0),
+                format!("{:?}", cells.0),
+            );
+        }
+        if s.block_shape != self.block_shape {
+            return mismatch(
+                "block shape",
+                format!("{:?}", s.block_shape.0),
+                format!("{:?}", self.block_shape.0),
+            );
+        }
+        let names: Vec<String> = self.materials.iter().map(|m| m.name.clone()).collect();
+        if s.materials != names {
+            return mismatch("materials", s.materials.join(", "), names.join(", "));
+        }
+        if s.nextra != nx {
+            return mismatch(
+                "advected fields per material",
+                s.nextra.to_string(),
+                nx.to_string(),
+            );
+        }
+        check_budget(&s.budget, nm, D)?;
+        for (what, v) in [
+            ("time", s.time),
+            ("last time step", s.dt_last),
+            ("last volume change", s.last_volume_change),
+        ] {
+            if !v.is_finite() {
+                return Err(RestoreError::Invalid(format!("{what} is {v}")));
+            }
+        }
+        let bs = self.block_shape;
+        let mut covered = 0.0f64;
+        let mut blocks = Vec::with_capacity(s.blocks.len());
+        for (k, sb) in s.blocks.into_iter().enumerate() {
+            // Far beyond any mesh the tree admits, and below the index range of the geometry.
+            if sb.level > 40 {
+                return Err(RestoreError::Invalid(format!(
+                    "block {k} is on level {}",
+                    sb.level
+                )));
+            }
+            let corner: [Option<i64>; D] =
+                std::array::from_fn(|d| sb.index.0[d].checked_mul(bs.0[d]));
+            let Some(lo) = corner.iter().copied().collect::<Option<Vec<i64>>>() else {
+                return Err(RestoreError::Invalid(format!(
+                    "block {k} has the index {:?}",
+                    sb.index.0
+                )));
+            };
+            let lo = IntVect::new(std::array::from_fn(|d| lo[d]));
+            let interior = IndexBox::new(lo, lo + bs);
+            if !self.geom.domain(sb.level).contains_box(&interior) {
+                return Err(RestoreError::Invalid(format!(
+                    "block {k} ({:?} of level {}) lies outside the domain",
+                    sb.index.0, sb.level
+                )));
+            }
+            covered += 0.5f64.powi((sb.level as i32) * D as i32);
+            let ghosted = interior.grow(NG as i64);
+            let n = ghosted.num_cells() as usize;
+            let ni = interior.num_cells() as usize;
+            for (what, len, comps) in [
+                ("momentum", sb.mom.len(), D),
+                ("volume", sb.vol.len(), nm),
+                ("mass", sb.mass.len(), nm),
+                ("internal energy", sb.ie.len(), nm),
+                ("advected fields", sb.extra.len(), nm * nx),
+            ] {
+                if len != comps * ni {
+                    return Err(RestoreError::Invalid(format!(
+                        "block {k}: {len} {what} values for {comps} × {ni}"
+                    )));
+                }
+            }
+            let mut b = BlockState {
+                level: sb.level,
+                interior,
+                ghosted,
+                mom: vec![0.0; D * n],
+                vol: vec![0.0; nm * n],
+                mass: vec![0.0; nm * n],
+                ie: vec![0.0; nm * n],
+                extra: vec![0.0; nm * nx * n],
+            };
+            let rows: Vec<usize> = interior_rows(&b).collect();
+            let row = bs.0[0] as usize;
+            BlockState::<D>::set_interior(&mut b.mom, &sb.mom, &rows, row, n);
+            BlockState::<D>::set_interior(&mut b.vol, &sb.vol, &rows, row, n);
+            BlockState::<D>::set_interior(&mut b.mass, &sb.mass, &rows, row, n);
+            BlockState::<D>::set_interior(&mut b.ie, &sb.ie, &rows, row, n);
+            BlockState::<D>::set_interior(&mut b.extra, &sb.extra, &rows, row, n);
+            blocks.push(b);
+        }
+        let base_blocks =
+            cells.0.iter().product::<i64>() as f64 / bs.0.iter().product::<i64>() as f64;
+        if (covered - base_blocks).abs() > 1e-9 * base_blocks {
+            return Err(RestoreError::Invalid(format!(
+                "the blocks cover {covered} base blocks of the domain's {base_blocks}"
+            )));
+        }
+        let old = std::mem::replace(&mut self.blocks, blocks);
+        if let Err(e) = self.build_plan() {
+            self.blocks = old;
+            // The old mesh had a plan; rebuilding it cannot fail.
+            let _ = self.build_plan();
+            return Err(RestoreError::Invalid(e));
+        }
+        self.spare.clear();
+        self.time = s.time;
+        self.cycle = s.cycle;
+        self.dt_last = s.dt_last;
+        self.last_volume_change = s.last_volume_change;
+        self.budget = s.budget;
+        self.dt_limit_counts = s.dt_limit_counts;
+        self.fill_ghosts();
+        let [ghost_fill, sweeps, flux_correction, regrid] = s.phase_seconds;
+        self.phase_seconds = PhaseTimes {
+            ghost_fill,
+            sweeps,
+            flux_correction,
+            regrid,
+        };
+        Ok(())
+    }
+}
+
+/// Checks that a budget has the shape of one for `nm` materials on `dims` axes.
+fn check_budget(b: &BoundaryBudget, nm: usize, dims: usize) -> Result<(), RestoreError> {
+    let side_ok = |s: &SideBudget| s.mass.len() == nm && s.momentum.len() == dims;
+    let plane_ok = |p: &Option<PlaneBudget>| {
+        p.as_ref()
+            .is_none_or(|p| p.axis < dims && p.height.is_finite() && side_ok(&p.out))
+    };
+    let ok = b.mass.len() == nm
+        && b.internal.len() == nm
+        && b.momentum.len() == dims
+        && b.fill_momentum.len() == dims
+        && b.sides.len() == 2 * dims
+        && b.sides.iter().all(side_ok)
+        && plane_ok(&b.above)
+        && plane_ok(&b.crossing);
+    if ok {
+        Ok(())
+    } else {
+        Err(RestoreError::Invalid(format!(
+            "the boundary budget is not one of {nm} materials on {dims} axes"
+        )))
     }
 }

@@ -22,12 +22,15 @@ pub mod level;
 pub mod riemann;
 pub mod sweep;
 
-pub use adapt::{Adaptor, AmrConfig, Criterion, RegionShape, RegionSpec, TagField};
+pub use adapt::{
+    Adaptor, AdaptorSnapshot, AmrConfig, Criterion, RegionShape, RegionSpec, TagField,
+};
 pub use boundary::{
     Boundaries, Boundary, BoundaryBudget, InflowFunction, InflowState, PlaneBudget, SideBudget,
 };
 pub use closure::Closure;
 pub use level::{
-    BlockState, DtLimit, HydroConfig, Level, MaterialModel, PhaseTimes, StepError, Totals,
+    BlockSnapshot, BlockState, DtLimit, HydroConfig, Level, LevelSnapshot, MaterialModel,
+    PhaseTimes, RestoreError, StepError, Totals,
 };
 pub use sweep::{Pencil, SweepParams};
