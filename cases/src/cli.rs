@@ -56,12 +56,19 @@ pub enum Command {
     },
     /// List the built-in benchmark cases with a one-line description and availability.
     Cases,
-    /// Continue a run from a checkpoint, bit-for-bit as if uninterrupted.
-    ///
-    /// Not available yet: checkpoints arrive with the diagnostics and output release.
+    /// Continue a run from a checkpoint, bit-for-bit as if uninterrupted. A run keeps its
+    /// latest checkpoint in `<output directory>/checkpoint.ckpt` (every
+    /// `output.checkpoint_interval`, default end_time / 10) and the end state in
+    /// `checkpoint_final.ckpt`.
     Restart {
-        /// Checkpoint file (checkpoint_NNNNNN.h5).
+        /// Checkpoint file (e.g. out/impact-al-rz/checkpoint.ckpt).
         checkpoint: PathBuf,
+        /// New stop time, e.g. "40 us" (default: the deck's).
+        #[arg(long)]
+        end_time: Option<String>,
+        /// Output directory (default: the checkpoint's directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// AMR convergence study: run a case at several resolutions, tabulate depth, diameter and
     /// β at 100 and 400 µs with observed orders and Richardson extrapolation.
@@ -162,10 +169,25 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
             );
             Ok(())
         }
-        Command::Restart { checkpoint } => Err(CommandError::NotAvailable(format!(
-            "cannot restart from {}: checkpoints arrive with the diagnostics and output release",
-            checkpoint.display()
-        ))),
+        Command::Restart {
+            checkpoint,
+            end_time,
+            out,
+        } => {
+            let summary = crate::run::restart(&checkpoint, end_time, out.as_deref())?;
+            println!(
+                "{}: restarted from {}; t = {:.6e} s after {} cycles; mass closure {:.2e}, \
+                 energy closure {:.2e}; outputs in {}",
+                summary.name,
+                checkpoint.display(),
+                summary.time,
+                summary.cycles,
+                summary.mass_error,
+                summary.energy_error,
+                summary.directory
+            );
+            Ok(())
+        }
         Command::Converge { case, cppr } => Err(CommandError::NotAvailable(format!(
             "convergence study of `{case}` at cppr {cppr:?} is not available yet: it needs the \
              hydro solver, AMR and the crater diagnostics"

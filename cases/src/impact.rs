@@ -12,7 +12,7 @@ use didymos_physics::hydro::Level;
 use std::fmt::Write as _;
 
 /// One history row's diagnostics.
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct ImpactRow {
     /// Simulated time, s.
     pub time: f64,
@@ -38,7 +38,8 @@ pub struct ImpactRow {
 /// The diagnostics' state over a run.
 pub struct ImpactDiagnostics {
     crater: CraterSpec,
-    tally: BetaTally,
+    /// The β tally.
+    pub tally: BetaTally,
     /// Height of the ejecta plane above the surface, m.
     pub plane_height: f64,
     /// The impactor's momentum along the impact axis (magnitude), kg m/s (per radian in r–z).
@@ -278,5 +279,119 @@ impl ImpactDiagnostics {
             },
         ];
         write_panels(path, title, &panels, 2)
+    }
+}
+
+/// What a checkpoint keeps of the diagnostics, every float as its bits (exact, and the
+/// stations' −∞ survives).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct ImpactState {
+    impactor_momentum: u64,
+    plane_height: u64,
+    tally: [u64; 3],
+    rows: Vec<[u64; 9]>,
+    points: Vec<[u64; 3]>,
+    peak: Vec<u64>,
+    time: Vec<u64>,
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+fn unbits(v: &[u64]) -> Vec<f64> {
+    v.iter().map(|x| f64::from_bits(*x)).collect()
+}
+
+impl ImpactDiagnostics {
+    /// The state to keep in a checkpoint.
+    pub fn state(&self) -> ImpactState {
+        let row = |r: &ImpactRow| {
+            [
+                r.time,
+                r.depth_simple,
+                r.diameter_simple,
+                r.depth_robust,
+                r.diameter_robust,
+                r.beta_boundary_flux,
+                r.beta_cth_v90,
+                r.beta_plane_crossing,
+                r.ejected_mass,
+            ]
+            .map(f64::to_bits)
+        };
+        ImpactState {
+            impactor_momentum: self.impactor_momentum.to_bits(),
+            plane_height: self.plane_height.to_bits(),
+            tally: self.tally.state().map(f64::to_bits),
+            rows: self.rows.iter().map(row).collect(),
+            points: self
+                .stations
+                .points
+                .iter()
+                .map(|p| p.map(f64::to_bits))
+                .collect(),
+            peak: bits(&self.stations.peak),
+            time: bits(&self.stations.time),
+        }
+    }
+
+    /// The diagnostics of a restarted run: the deck's settings with the state `s` a
+    /// checkpoint kept (the impactor momentum and plane come from the state, not from the
+    /// restored mesh, which no longer holds the impactor as it was).
+    pub fn from_state<const D: usize>(
+        spec: &DiagnosticsSpec,
+        lvl: &Level<D>,
+        s: &ImpactState,
+    ) -> Result<Self, CommandError> {
+        let mut target = Vec::new();
+        for name in &spec.target {
+            let m = lvl
+                .materials
+                .iter()
+                .position(|m| &m.name == name)
+                .ok_or_else(|| {
+                    CommandError::Input(format!("diagnostics.target: no material `{name}`"))
+                })?;
+            target.push(m);
+        }
+        let mut crater = CraterSpec::new(target, spec.surface);
+        crater.threshold = spec.threshold;
+        let p = f64::from_bits(s.impactor_momentum);
+        let mut tally = BetaTally::new(p, spec.surface);
+        tally.set_state(s.tally.map(f64::from_bits));
+        let mut origin = [0.0; 3];
+        origin[D - 1] = spec.surface;
+        let rows = s
+            .rows
+            .iter()
+            .map(|r| {
+                let r = r.map(f64::from_bits);
+                ImpactRow {
+                    time: r[0],
+                    depth_simple: r[1],
+                    diameter_simple: r[2],
+                    depth_robust: r[3],
+                    diameter_robust: r[4],
+                    beta_boundary_flux: r[5],
+                    beta_cth_v90: r[6],
+                    beta_plane_crossing: r[7],
+                    ejected_mass: r[8],
+                }
+            })
+            .collect();
+        Ok(Self {
+            crater,
+            tally,
+            plane_height: f64::from_bits(s.plane_height),
+            impactor_momentum: p,
+            rows,
+            stations: Stations {
+                points: s.points.iter().map(|p| p.map(f64::from_bits)).collect(),
+                peak: unbits(&s.peak),
+                time: unbits(&s.time),
+            },
+            origin,
+        })
     }
 }

@@ -73,14 +73,36 @@ pub struct ImpactSummary {
     pub beta_boundary_flux_max: ImpactRow,
 }
 
+/// What the run driver keeps in a checkpoint besides the mesh state, so that a restart writes
+/// the same history, plotfiles and diagnostics as the uninterrupted run.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct DriverState {
+    history: String,
+    t0: Totals,
+    next_history: f64,
+    next_plot: f64,
+    next_checkpoint: f64,
+    plot_n: u32,
+    plotted_at: f64,
+    cell_updates: f64,
+    impact: Option<crate::impact::ImpactState>,
+}
+
+/// Name of the periodic checkpoint a run keeps in its directory (overwritten atomically each
+/// time): after a kill, the run restarts from it losing only the steps since.
+pub const CHECKPOINT_FILE: &str = "checkpoint.ckpt";
+
+/// Name of the checkpoint of the end state (to continue a finished run to a later time).
+pub const FINAL_CHECKPOINT_FILE: &str = "checkpoint_final.ckpt";
+
 /// Runs a deck. `out` overrides the deck's output directory.
 pub fn run_deck(deck: &Deck, out: Option<&Path>) -> Result<RunSummary, CommandError> {
     let mesh = deck.mesh.as_ref().ok_or_else(|| {
         CommandError::Input("the deck has no [mesh] section: `didymos run` needs one".into())
     })?;
     match mesh.lo.len() {
-        1 => run_dim::<1>(deck, out),
-        2 => run_dim::<2>(deck, out),
+        1 => run_dim::<1>(deck, out, None),
+        2 => run_dim::<2>(deck, out, None),
         d => Err(CommandError::Input(format!(
             "{d}-D meshes are not available yet (1-D and 2-D are)"
         ))),
@@ -130,7 +152,51 @@ fn thermal_energy(
     ))
 }
 
-fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary, CommandError> {
+/// Continues the run of the checkpoint at `path` to the end time of its deck, or to
+/// `end_time` (a time string, e.g. "40 us") when given; `out` is the output directory
+/// (default: the checkpoint's).
+/// The continuation is bit for bit the uninterrupted run.
+pub fn restart(
+    path: &Path,
+    end_time: Option<String>,
+    out: Option<&Path>,
+) -> Result<RunSummary, CommandError> {
+    use didymos_io::checkpoint::{read_checkpoint, read_info};
+    let bad = |e: didymos_io::checkpoint::CheckpointError| CommandError::Input(e.to_string());
+    let info = read_info(path).map_err(bad)?;
+    let mut set = Vec::new();
+    if let Some(t) = end_time {
+        set.push(format!("run.end_time={t}"));
+    }
+    let deck =
+        didymos_io::deck::parse_deck(&format!("{} (its deck)", path.display()), &info.deck, &set)
+            .map_err(|e| CommandError::Input(e.to_string()))?;
+    let dir = out
+        .map(Path::to_path_buf)
+        .or_else(|| path.parent().map(Path::to_path_buf));
+    match info.dims {
+        1 => run_dim::<1>(
+            &deck,
+            dir.as_deref(),
+            Some(read_checkpoint::<1>(path).map_err(bad)?),
+        ),
+        2 => run_dim::<2>(
+            &deck,
+            dir.as_deref(),
+            Some(read_checkpoint::<2>(path).map_err(bad)?),
+        ),
+        d => Err(CommandError::Input(format!(
+            "{}: a {d}-D checkpoint",
+            path.display()
+        ))),
+    }
+}
+
+fn run_dim<const D: usize>(
+    deck: &Deck,
+    out: Option<&Path>,
+    resume: Option<didymos_io::checkpoint::Checkpoint<D>>,
+) -> Result<RunSummary, CommandError> {
     let started = Instant::now();
     let mesh = deck.mesh.as_ref().expect("checked by run_deck");
     let t_end = deck
@@ -267,7 +333,9 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         lvl.fill_ghosts();
         Ok(())
     };
-    initialise(&mut lvl)?;
+    if resume.is_none() {
+        initialise(&mut lvl)?;
+    }
     let a = &deck.amr;
     let mut adaptor = if a.max_level > 0 {
         let mut refine_materials = Vec::new();
@@ -319,7 +387,7 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
                 .collect(),
         };
         let mut ad = Adaptor::new(&mut lvl, config).map_err(input("amr"))?;
-        for _ in 0..a.max_level {
+        for _ in 0..if resume.is_none() { a.max_level } else { 0 } {
             if !ad.adapt(&mut lvl).map_err(input("amr"))? {
                 break;
             }
@@ -350,10 +418,40 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         "starting: end time {t_end:e} s, output {}",
         dir.display()
     );
-    let t0 = lvl.totals();
-    let mut impact = match &deck.diagnostics {
-        Some(spec) => Some(ImpactDiagnostics::new(spec, &mut lvl)?),
-        None => None,
+    // A restart: the mesh, the adaptor's tree and the driver's state as the checkpoint kept
+    // them (decision note 0015).
+    let mut driver: Option<DriverState> = None;
+    if let Some(ck) = resume {
+        let bad = |e: didymos_physics::hydro::RestoreError| {
+            CommandError::Input(format!("checkpoint: {e}"))
+        };
+        lvl.restore(ck.level).map_err(bad)?;
+        match (adaptor.as_mut(), ck.adaptor) {
+            (Some(ad), Some(s)) => ad.restore(s, &lvl).map_err(bad)?,
+            (None, None) => {}
+            _ => {
+                return Err(CommandError::Input(
+                    "checkpoint: its [amr] setting differs from the deck's".into(),
+                ))
+            }
+        }
+        driver = Some(serde_json::from_slice(&ck.driver).map_err(|e| {
+            CommandError::Input(format!("checkpoint: the run driver's state: {e}"))
+        })?);
+    }
+    let t0 = match &driver {
+        Some(s) => s.t0.clone(),
+        None => lvl.totals(),
+    };
+    let mut impact = match (&deck.diagnostics, &driver) {
+        (
+            Some(spec),
+            Some(DriverState {
+                impact: Some(st), ..
+            }),
+        ) => Some(ImpactDiagnostics::from_state(spec, &lvl, st)?),
+        (Some(spec), _) => Some(ImpactDiagnostics::new(spec, &mut lvl)?),
+        (None, _) => None,
     };
     let history_dt = deck.output.history_interval.unwrap_or(t_end / 200.0);
     let plot_meta = PlotMeta {
@@ -371,24 +469,65 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
         *n += 1;
         Ok(())
     };
-    write_plot(&lvl, &mut plot_n)?;
-    let mut next_plot = plot_dt;
-    let mut plotted_at = lvl.time;
-    let mut history = String::new();
-    history_header(&mut history, &lvl);
-    if impact.is_some() {
-        ImpactDiagnostics::header(&mut history);
+    let ckpt_dt = deck.output.checkpoint_interval.unwrap_or(f64::INFINITY);
+    let (
+        mut history,
+        mut next_history,
+        mut next_plot,
+        mut plotted_at,
+        mut next_ckpt,
+        mut cell_updates,
+    );
+    if let Some(s) = driver.take() {
+        history = s.history;
+        next_history = s.next_history;
+        next_plot = s.next_plot;
+        plotted_at = s.plotted_at;
+        next_ckpt = s.next_checkpoint;
+        plot_n = s.plot_n;
+        cell_updates = s.cell_updates;
+    } else {
+        write_plot(&lvl, &mut plot_n)?;
+        next_plot = plot_dt;
+        plotted_at = lvl.time;
+        next_ckpt = ckpt_dt;
+        cell_updates = 0.0f64;
+        history = String::new();
+        history_header(&mut history, &lvl);
+        if impact.is_some() {
+            ImpactDiagnostics::header(&mut history);
+        }
+        history.push('\n');
+        history_row(&mut history, &lvl, &t0, &t0, 0.0);
+        if let Some(d) = impact.as_mut() {
+            d.row(&mut history, &lvl)?;
+        }
+        history.push('\n');
+        next_history = history_dt;
     }
-    history.push('\n');
-    history_row(&mut history, &lvl, &t0, &t0, 0.0);
-    if let Some(d) = impact.as_mut() {
-        d.row(&mut history, &lvl)?;
-    }
-    history.push('\n');
-    let mut next_history = history_dt;
+    let resolved = deck.resolved_toml();
+    // Writes the checkpoint of the state now (atomically; the previous one stays until the
+    // new one is complete).
+    let checkpoint = |lvl: &Level<D>,
+                      adaptor: &Option<Adaptor<D>>,
+                      s: DriverState,
+                      name: &str|
+     -> Result<(), CommandError> {
+        let _span = tracing::debug_span!("checkpoint").entered();
+        let driver = serde_json::to_vec(&s)
+            .map_err(|e| CommandError::Failed(format!("checkpoint: driver state: {e}")))?;
+        let ck = didymos_io::checkpoint::Checkpoint {
+            deck: resolved.clone(),
+            level: lvl.snapshot(),
+            adaptor: adaptor.as_ref().map(|a| a.snapshot()),
+            driver,
+        };
+        didymos_io::checkpoint::write_checkpoint(&dir.join(name), &ck)
+            .map_err(|e| CommandError::Failed(format!("checkpoint: {e}")))?;
+        Ok(())
+    };
     let mut last_log = Instant::now();
     let progress_bar = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let mut cell_updates = 0.0f64;
     let _run_span = tracing::info_span!("run", name = %deck.run.name).entered();
     while lvl.time < t_end {
         let dt = match lvl.advance(t_end) {
@@ -438,6 +577,21 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
             plotted_at = lvl.time;
             next_plot += plot_dt;
         }
+        if lvl.time >= next_ckpt * (1.0 - 1e-12) && lvl.time < t_end {
+            next_ckpt += ckpt_dt;
+            let s = DriverState {
+                history: history.clone(),
+                t0: t0.clone(),
+                next_history,
+                next_plot,
+                next_checkpoint: next_ckpt,
+                plot_n,
+                plotted_at,
+                cell_updates,
+                impact: impact.as_ref().map(|d| d.state()),
+            };
+            checkpoint(&lvl, &adaptor, s, CHECKPOINT_FILE)?;
+        }
         // On a terminal a progress line redrawn in place five times a second; otherwise (a
         // log file, a batch job) a plain log line every 5 s.
         let every = if progress_bar { 0.2 } else { 5.0 };
@@ -479,6 +633,22 @@ fn run_dim<const D: usize>(deck: &Deck, out: Option<&Path>) -> Result<RunSummary
     }
     if plotted_at < lvl.time {
         write_plot(&lvl, &mut plot_n)?;
+        plotted_at = lvl.time;
+    }
+    // The final checkpoint: a finished run can be continued to a later end time.
+    if ckpt_dt.is_finite() {
+        let s = DriverState {
+            history: history.clone(),
+            t0: t0.clone(),
+            next_history,
+            next_plot,
+            next_checkpoint: next_ckpt,
+            plot_n,
+            plotted_at,
+            cell_updates,
+            impact: impact.as_ref().map(|d| d.state()),
+        };
+        checkpoint(&lvl, &adaptor, s, FINAL_CHECKPOINT_FILE)?;
     }
     let wall = started.elapsed().as_secs_f64();
     let t1 = lvl.totals();

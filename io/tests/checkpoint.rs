@@ -140,7 +140,7 @@ fn start() -> (Level<2>, Adaptor<2>) {
         }
         paint(&mut lvl);
     }
-    lvl.budget.set_plane(1, 0.0);
+    lvl.budget.set_plane(1, 0.0, &[false, false, true]);
     lvl.budget.set_crossing(1, RP);
     (lvl, ad)
 }
@@ -422,7 +422,7 @@ fn checkpoint_size_and_time_at_1e5_cells() {
     let path = dir.path().join("big.ckpt");
     let (mut lvl, ad) = build([320, 320], [16, 16], 0);
     paint(&mut lvl);
-    lvl.budget.set_plane(1, 0.0);
+    lvl.budget.set_plane(1, 0.0, &[false, false, true]);
     lvl.budget.set_crossing(1, RP);
     let deck = deck_text();
     let t0 = std::time::Instant::now();

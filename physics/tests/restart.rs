@@ -173,7 +173,8 @@ fn reference(
             }
             paint(&mut lvl);
         }
-        lvl.budget.set_plane(1, 0.0);
+        let fill: Vec<bool> = lvl.materials.iter().map(|m| m.background).collect();
+        lvl.budget.set_plane(1, 0.0, &fill);
         lvl.budget.set_crossing(1, RP);
         let mut snaps = Vec::new();
         let mut changed = Vec::new();

@@ -275,6 +275,8 @@ pub(crate) struct OutputInput {
     pub(crate) history_interval: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::time::deserialize")]
     pub(crate) plot_interval: Option<f64>,
+    #[serde(default, deserialize_with = "units::opt::time::deserialize")]
+    pub(crate) checkpoint_interval: Option<f64>,
 }
 
 /// A quantity whose dimension is known only once the mesh is (`deposit_energy`: J per radian

@@ -304,7 +304,14 @@ pub struct OutputSpec {
     /// time; a plotfile is also written at the start and at the end).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plot_interval: Option<f64>,
+    /// Simulated time between checkpoints, s (default: `end_time / 10`; one more is written
+    /// at the end). The run keeps the latest in `checkpoint.ckpt`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<f64>,
 }
+
+/// Number of checkpoint intervals over a run when `checkpoint_interval` is not given.
+pub const DEFAULT_CHECKPOINTS: f64 = 10.0;
 
 /// Number of plotfile intervals over a run when `plot_interval` is not given.
 pub const DEFAULT_PLOTFILES: f64 = 20.0;
@@ -1145,6 +1152,13 @@ pub(super) fn output(
         "an interval",
         "s",
     )?;
+    positive(
+        ctx,
+        &base.key("checkpoint_interval"),
+        o.checkpoint_interval,
+        "an interval",
+        "s",
+    )?;
     Ok(OutputSpec {
         directory: Some(o.directory.unwrap_or_else(|| format!("out/{}", run.name))),
         history_interval: o
@@ -1153,6 +1167,9 @@ pub(super) fn output(
         plot_interval: o
             .plot_interval
             .or_else(|| run.end_time.map(|t| t / DEFAULT_PLOTFILES)),
+        checkpoint_interval: o
+            .checkpoint_interval
+            .or_else(|| run.end_time.map(|t| t / DEFAULT_CHECKPOINTS)),
     })
 }
 

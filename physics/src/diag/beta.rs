@@ -135,6 +135,17 @@ pub struct BetaTally {
 }
 
 impl BetaTally {
+    /// The running state a checkpoint must keep: mass lost at the last sample (kg), the
+    /// accumulated lost-mass momentum (kg m/s), the last ejecta v90 (m/s).
+    pub fn state(&self) -> [f64; 3] {
+        [self.last_mass_out, self.lost_momentum, self.last_v90]
+    }
+
+    /// Restores [`BetaTally::state`].
+    pub fn set_state(&mut self, s: [f64; 3]) {
+        [self.last_mass_out, self.lost_momentum, self.last_v90] = s;
+    }
+
     /// A tally for an impactor of momentum `impactor_momentum` (kg m/s, its magnitude) onto a
     /// surface at `surface` (m).
     pub fn new(impactor_momentum: f64, surface: f64) -> Self {
