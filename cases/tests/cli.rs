@@ -204,7 +204,6 @@ fn unavailable_commands_say_so() {
     let dir = tempfile::tempdir().unwrap();
     for args in [
         vec!["run", "case1a"],
-        vec!["restart", "checkpoint_000001.h5"],
         vec!["converge", "case1a"],
         vec!["compare", "out/case1a"],
     ] {
@@ -212,6 +211,14 @@ fn unavailable_commands_say_so() {
         assert_eq!(o.status.code(), Some(3), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains("not available") || stderr(&o).contains("cannot"));
     }
+    // Restart is available: a missing checkpoint is bad input (exit 2) naming the file.
+    let o = didymos(&["restart", "checkpoint_000001.ckpt"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("checkpoint_000001.ckpt"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
