@@ -733,7 +733,7 @@ fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>) {
     }
     let _ = write!(
         s,
-        ",kinetic_energy[J],total_energy[J],energy_out[J],mass_out[kg],mass_error[-],energy_error[-]"
+        ",kinetic_energy[J],total_energy[J],energy_out[J],plastic_work[J],mass_out[kg],mass_error[-],energy_error[-]"
     );
 }
 
@@ -750,10 +750,11 @@ fn history_row<const D: usize>(s: &mut String, lvl: &Level<D>, t0: &Totals, t: &
     let (dm, de) = lvl.closure_errors(t0, t);
     let _ = write!(
         s,
-        ",{:.12e},{:.12e},{:.12e},{:.12e},{:.3e},{:.3e}",
+        ",{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.3e},{:.3e}",
         t.kinetic,
         t.energy(),
         b.energy(),
+        b.plastic_work,
         b.mass.iter().sum::<f64>(),
         dm,
         de

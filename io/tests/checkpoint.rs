@@ -449,7 +449,8 @@ fn checkpoint_size_and_time_at_1e5_cells() {
     // A plane: present flag, axis, height, its side budget, and the fill mask (length and one
     // byte per material: set for the surface plane, empty for the crossing plane).
     let plane = 1 + 8 + 8 + side + 8;
-    let budget = 2 * (8 + 8 * nm) + 8 + 8 + 2 * (8 + 8 * d) + 8 + 8 + 2 * d * side + 2 * plane + nm;
+    let budget =
+        2 * (8 + 8 * nm) + 8 + 8 + 2 * (8 + 8 * d) + 8 + 8 + 8 + 2 * d * side + 2 * plane + nm;
     let block = 4 + 8 * d + 5 * 8 + 8 * cells / nb * (d + 3 * nm + nm * nx);
     let level = 4
         + 2 * (8 + 8 * d)

@@ -193,6 +193,11 @@ fn pulse(shear: Option<ShearModulus>) -> (f64, f64) {
     let (x1, _) = right(&lvl);
     run_to(&mut lvl, t2);
     let (x2, z) = right(&lvl);
+    // Elastic throughout (or no strength at all): not a joule of plastic work.
+    assert_eq!(
+        lvl.budget.plastic_work, 0.0,
+        "plastic work in an elastic pulse"
+    );
     ((x2 - x1) / (t2 - t1), z)
 }
 
@@ -371,6 +376,23 @@ fn elastic_plastic_piston() {
     let (xe1, xp1) = fronts(&samples(&lvl));
     run_to(&mut lvl, t2);
     let s = samples(&lvl);
+    // The plastic work the sweep counts against Σ Y ε̄_p V over the cells (constant Y: the
+    // work density is Y ε̄_p; the plateau's density is constant, so the volumes at which the
+    // work was done are the present ones, to the front's smearing): within 3 %. Measured:
+    // 7.547e4 against 7.501e4 J/m² (0.6 %).
+    let mut w_cells = 0.0;
+    for b in &lvl.blocks {
+        for c in b.interior.cells() {
+            let i = b.index(c);
+            w_cells += Y_AL * b.extra[3 * b.ncell() + i] * b.vol[i];
+        }
+    }
+    let w = lvl.budget.plastic_work;
+    println!("plastic work {w:.6e} J/m², Σ Y ε_p V {w_cells:.6e} J/m²");
+    assert!(
+        w > 0.0 && (w - w_cells).abs() < 0.03 * w,
+        "{w} vs {w_cells}"
+    );
     let (xe2, xp2) = fronts(&s);
     let us_e = (xe2 - xe1) / (t2 - t1) + up;
     let us_p = (xp2 - xp1) / (t2 - t1) + up;

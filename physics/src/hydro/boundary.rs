@@ -94,6 +94,9 @@ pub struct BoundaryBudget {
     pub fill_energy: f64,
     /// Momentum added inside the domain by the fill's flow-speed cap, per axis, kg m/s.
     pub fill_momentum: Vec<f64>,
+    /// Plastic work done inside the domain, J. Not a boundary flux and not to be added to any
+    /// budget: it is part of the internal energy, kept apart for the energy accounting.
+    pub plastic_work: f64,
     /// The mass and momentum out per side: entry 2d is the low side of axis d, 2d + 1 the high.
     pub sides: Vec<SideBudget>,
     /// The mass and momentum out through the parts of the boundary above a plane, when one is
@@ -191,6 +194,7 @@ impl BoundaryBudget {
             momentum: vec![0.0; dims],
             fill_energy: 0.0,
             fill_momentum: vec![0.0; dims],
+            plastic_work: 0.0,
             sides: vec![SideBudget::new(nmat, dims); 2 * dims],
             above: None,
             crossing: None,

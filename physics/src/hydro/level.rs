@@ -1454,6 +1454,7 @@ impl<const D: usize> Level<D> {
         g.kinetic += half(bud_a.kinetic, bud_b.kinetic);
         g.work += half(bud_a.work, bud_b.work);
         g.fill_energy += half(bud_a.fill_energy, bud_b.fill_energy);
+        g.plastic_work += half(bud_a.plastic_work, bud_b.plastic_work);
         for d in 0..D {
             g.fill_momentum[d] += half(bud_a.fill_momentum[d], bud_b.fill_momentum[d]);
         }
@@ -1552,6 +1553,7 @@ impl<const D: usize> Level<D> {
                         max_dv: 0.0,
                         fill: FillTally::new(D),
                         boundary: Vec::new(),
+                        plastic_work: 0.0,
                         crossing: (vec![0.0; nm], 0.0),
                         coarse_fine: Vec::new(),
                     };
@@ -1636,6 +1638,7 @@ impl<const D: usize> Level<D> {
                         })?;
                         out.max_dv = out.max_dv.max(st.max_volume_change);
                         out.fill.energy += st.floor_energy - st.cap_energy;
+                        out.plastic_work += st.plastic_work;
                         let mut t = 0;
                         for e in 0..D {
                             let j = if e == d {
@@ -1728,6 +1731,7 @@ impl<const D: usize> Level<D> {
             let r = r?;
             max_dv = max_dv.max(r.max_dv);
             budget.fill_energy += r.fill.energy;
+            budget.plastic_work += r.plastic_work;
             for (a, b) in budget.fill_momentum.iter_mut().zip(&r.fill.momentum) {
                 *a += b;
             }
@@ -2237,6 +2241,8 @@ struct BlockSweep<const D: usize> {
     fill: FillTally,
     /// Domain-boundary faces: high side?, face centre (m), flux.
     boundary: Vec<(bool, [f64; 3], FaceFlux)>,
+    /// Plastic work of the block's interior, J.
+    plastic_work: f64,
     /// Upward crossings of the budget's interior plane: mass per material, and the momentum
     /// along the plane's axis of the materials other than the fill, kg m/s.
     crossing: (Vec<f64>, f64),

@@ -223,6 +223,9 @@ pub struct SweepStats {
     /// bound in the Lagrangian step, kg m/s, in the pencil's frame: along the sweep, then the
     /// transverse components in order.
     pub cap_momentum: [f64; 3],
+    /// Plastic work of the interior cells' stress updates, J (per radian in r–z); already in
+    /// the internal energy.
+    pub plastic_work: f64,
 }
 
 /// A sweep that cannot continue: the state went non-physical.
@@ -709,10 +712,10 @@ fn update_stresses(
     dvm: &[f64],
     hoop: f64,
     dt: f64,
-) {
+) -> f64 {
     let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
     let Some(layout) = pc.stress else {
-        return;
+        return 0.0;
     };
     let nc = layout.len();
     let dir = pc.dir;
@@ -727,6 +730,7 @@ fn update_stresses(
         l[2][2] = hoop;
     }
     let mut comp = [0.0f64; 6];
+    let mut work = 0.0;
     for (m, mat) in mats.iter().enumerate().take(nm) {
         let Some(model) = mat.strength else {
             continue;
@@ -764,7 +768,9 @@ fn update_stresses(
         if nx > nc {
             pc.extra[(m * nx + nc) * n + i] += out.plastic_strain_increment;
         }
+        work += out.plastic_work * pc.vol[k];
     }
+    work
 }
 
 /// Adds `amount` (J) to the internal energies of cell `i` in proportion to mass: among the
@@ -1178,7 +1184,7 @@ pub fn sweep(
             } else {
                 0.0
             };
-            update_stresses(
+            let w = update_stresses(
                 pc,
                 mats,
                 i,
@@ -1187,6 +1193,9 @@ pub fn sweep(
                 hoop,
                 dt,
             );
+            if i >= NG && i < n - NG {
+                stats.plastic_work += w;
+            }
         }
     }
 
