@@ -35,6 +35,24 @@ pub struct ImpactRow {
     pub ejected_mass: f64,
 }
 
+/// The deck's target materials as indices into the level's materials.
+fn target_indices<const D: usize>(
+    spec: &DiagnosticsSpec,
+    lvl: &Level<D>,
+) -> Result<Vec<usize>, CommandError> {
+    spec.target
+        .iter()
+        .map(|name| {
+            lvl.materials
+                .iter()
+                .position(|m| &m.name == name)
+                .ok_or_else(|| {
+                    CommandError::Input(format!("diagnostics.target: no material `{name}`"))
+                })
+        })
+        .collect()
+}
+
 /// The diagnostics' state over a run.
 pub struct ImpactDiagnostics {
     crater: CraterSpec,
@@ -66,17 +84,7 @@ impl ImpactDiagnostics {
             ));
         }
         let z = D - 1;
-        let mut target = Vec::new();
-        for name in &spec.target {
-            let m = lvl
-                .materials
-                .iter()
-                .position(|m| &m.name == name)
-                .ok_or_else(|| {
-                    CommandError::Input(format!("diagnostics.target: no material `{name}`"))
-                })?;
-            target.push(m);
-        }
+        let target = target_indices(spec, lvl)?;
         let t0 = lvl.totals();
         let impactor: Vec<usize> = (0..lvl.nmat())
             .filter(|m| !target.contains(m) && !lvl.materials[*m].background)
@@ -344,17 +352,7 @@ impl ImpactDiagnostics {
         lvl: &Level<D>,
         s: &ImpactState,
     ) -> Result<Self, CommandError> {
-        let mut target = Vec::new();
-        for name in &spec.target {
-            let m = lvl
-                .materials
-                .iter()
-                .position(|m| &m.name == name)
-                .ok_or_else(|| {
-                    CommandError::Input(format!("diagnostics.target: no material `{name}`"))
-                })?;
-            target.push(m);
-        }
+        let target = target_indices(spec, lvl)?;
         let mut crater = CraterSpec::new(target, spec.surface);
         crater.threshold = spec.threshold;
         let p = f64::from_bits(s.impactor_momentum);

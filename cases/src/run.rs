@@ -505,6 +505,22 @@ fn run_dim<const D: usize>(
         history.push('\n');
         next_history = history_dt;
     }
+    // The driver's state now, for a checkpoint.
+    macro_rules! driver_state {
+        () => {
+            DriverState {
+                history: history.clone(),
+                t0: t0.clone(),
+                next_history,
+                next_plot,
+                next_checkpoint: next_ckpt,
+                plot_n,
+                plotted_at,
+                cell_updates,
+                impact: impact.as_ref().map(|d| d.state()),
+            }
+        };
+    }
     let resolved = deck.resolved_toml();
     // Writes the checkpoint of the state now (atomically; the previous one stays until the
     // new one is complete).
@@ -579,17 +595,7 @@ fn run_dim<const D: usize>(
         }
         if lvl.time >= next_ckpt * (1.0 - 1e-12) && lvl.time < t_end {
             next_ckpt += ckpt_dt;
-            let s = DriverState {
-                history: history.clone(),
-                t0: t0.clone(),
-                next_history,
-                next_plot,
-                next_checkpoint: next_ckpt,
-                plot_n,
-                plotted_at,
-                cell_updates,
-                impact: impact.as_ref().map(|d| d.state()),
-            };
+            let s = driver_state!();
             checkpoint(&lvl, &adaptor, s, CHECKPOINT_FILE)?;
         }
         // On a terminal a progress line redrawn in place five times a second; otherwise (a
@@ -637,17 +643,7 @@ fn run_dim<const D: usize>(
     }
     // The final checkpoint: a finished run can be continued to a later end time.
     if ckpt_dt.is_finite() {
-        let s = DriverState {
-            history: history.clone(),
-            t0: t0.clone(),
-            next_history,
-            next_plot,
-            next_checkpoint: next_ckpt,
-            plot_n,
-            plotted_at,
-            cell_updates,
-            impact: impact.as_ref().map(|d| d.state()),
-        };
+        let s = driver_state!();
         checkpoint(&lvl, &adaptor, s, FINAL_CHECKPOINT_FILE)?;
     }
     let wall = started.elapsed().as_secs_f64();

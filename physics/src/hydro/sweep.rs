@@ -604,7 +604,7 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
         let (mut snn, mut shoop, mut phi) = (0.0, 0.0, 0.0);
         let mut snt = [0.0f64; 2];
         let (mut mg, mut mass) = (0.0, 0.0);
-        let (mut m_s, mut gv) = (0.0, 0.0);
+        let mut gv = 0.0;
         for (m, mat) in mats.iter().enumerate().take(nm) {
             let k = m * n + i;
             mass += pc.mass[k];
@@ -631,14 +631,12 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
             }
             phi += f;
             mg += pc.mass[k] * g / pc.scratch.rho_m[k];
-            m_s += pc.mass[k];
             gv += f * g;
         }
         let sc = &mut pc.scratch;
         sc.s_nn[i] = snn;
         sc.s_hoop[i] = shoop;
         sc.phi[i] = phi;
-        let _ = m_s;
         // Ĝ, the strength-bearing material's mean shear modulus.
         sc.z_shear[i] = if phi > 0.0 { gv / phi } else { 0.0 };
         for t in 0..nt {
