@@ -79,13 +79,27 @@ pub struct ImpactSummary {
 struct DriverState {
     history: String,
     t0: Totals,
+    // Infinite when the cadence is in cycles only, which JSON numbers cannot hold.
+    #[serde(with = "f64_bits")]
     next_history: f64,
+    #[serde(with = "f64_bits")]
     next_plot: f64,
+    #[serde(with = "f64_bits")]
     next_checkpoint: f64,
     plot_n: u32,
     plotted_at: f64,
     cell_updates: f64,
     impact: Option<crate::impact::ImpactState>,
+}
+
+/// An `f64` kept in JSON by its bits: exact, and infinities allowed.
+mod f64_bits {
+    pub fn serialize<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(v.to_bits())
+    }
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        <u64 as serde::Deserialize>::deserialize(d).map(f64::from_bits)
+    }
 }
 
 /// Name of the periodic checkpoint a run keeps in its directory (overwritten atomically each
@@ -453,7 +467,14 @@ fn run_dim<const D: usize>(
         (Some(spec), _) => Some(ImpactDiagnostics::new(spec, &mut lvl)?),
         (None, _) => None,
     };
-    let history_dt = deck.output.history_interval.unwrap_or(t_end / 200.0);
+    let out = &deck.output;
+    let history_dt = match (out.history_interval, out.history_cycles) {
+        (Some(t), _) => t,
+        (None, Some(_)) => f64::INFINITY,
+        (None, None) => t_end / 200.0,
+    };
+    // Whether a cadence in cycles is due at this cycle.
+    let cycle_due = |every: Option<u64>, cycle: u64| every.is_some_and(|n| cycle % n == 0);
     let plot_meta = PlotMeta {
         run_name: deck.run.name.clone(),
         compress: false,
@@ -578,7 +599,8 @@ fn run_dim<const D: usize>(
                 })?;
             }
         }
-        if lvl.time >= next_history * (1.0 - 1e-12) || lvl.time >= t_end {
+        let history_due = lvl.time >= next_history * (1.0 - 1e-12);
+        if history_due || cycle_due(out.history_cycles, lvl.cycle) || lvl.time >= t_end {
             let t = lvl.totals();
             history_row(&mut history, &lvl, &t0, &t, dt);
             if let Some(d) = impact.as_mut() {
@@ -586,15 +608,23 @@ fn run_dim<const D: usize>(
                 d.row(&mut history, &lvl)?;
             }
             history.push('\n');
-            next_history += history_dt;
+            if history_due {
+                next_history += history_dt;
+            }
         }
-        if lvl.time >= next_plot * (1.0 - 1e-12) {
+        let plot_due = lvl.time >= next_plot * (1.0 - 1e-12);
+        if plot_due || cycle_due(out.plot_cycles, lvl.cycle) {
             write_plot(&lvl, &mut plot_n)?;
             plotted_at = lvl.time;
-            next_plot += plot_dt;
+            if plot_due {
+                next_plot += plot_dt;
+            }
         }
-        if lvl.time >= next_ckpt * (1.0 - 1e-12) && lvl.time < t_end {
-            next_ckpt += ckpt_dt;
+        let ckpt_due = lvl.time >= next_ckpt * (1.0 - 1e-12);
+        if (ckpt_due || cycle_due(out.checkpoint_cycles, lvl.cycle)) && lvl.time < t_end {
+            if ckpt_due {
+                next_ckpt += ckpt_dt;
+            }
             let s = driver_state!();
             checkpoint(&lvl, &adaptor, s, CHECKPOINT_FILE)?;
         }
@@ -642,7 +672,7 @@ fn run_dim<const D: usize>(
         plotted_at = lvl.time;
     }
     // The final checkpoint: a finished run can be continued to a later end time.
-    if ckpt_dt.is_finite() {
+    if ckpt_dt.is_finite() || out.checkpoint_cycles.is_some() {
         let s = driver_state!();
         checkpoint(&lvl, &adaptor, s, FINAL_CHECKPOINT_FILE)?;
     }

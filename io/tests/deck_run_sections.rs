@@ -380,6 +380,33 @@ fn planar_and_one_d_decks_take_their_defaults() {
 }
 
 #[test]
+fn output_cadence_in_cycles_replaces_the_default_in_time() {
+    // Cycles only: no default interval in time for that output; the others keep theirs.
+    let text = RZ_IMPACT.replace(
+        "plot_interval = \"10 us\"\n",
+        "plot_cycles = 50\ncheckpoint_cycles = 200\n",
+    );
+    let d = parse("c.toml", &text, &[]);
+    assert_eq!(d.output.plot_cycles, Some(50));
+    assert_eq!(d.output.checkpoint_cycles, Some(200));
+    assert_eq!(d.output.history_cycles, None);
+    assert_eq!(d.output.plot_interval, None);
+    assert_eq!(d.output.checkpoint_interval, None);
+    assert!(d.output.history_interval.is_some());
+    // Both given: both kept (either one due writes).
+    let text = RZ_IMPACT.replace(
+        "plot_interval = \"10 us\"\n",
+        "history_cycles = 10\nhistory_interval = \"1 us\"\n",
+    );
+    let d = parse("c.toml", &text, &[]);
+    assert_eq!(d.output.history_cycles, Some(10));
+    assert!(rel(d.output.history_interval.unwrap_or(f64::NAN), 1e-6) < 1e-15);
+    // The resolved deck carries them and reads back to the same.
+    let again = parse("c.toml", &d.resolved_toml(), &[]);
+    assert_eq!(again.output, d.output);
+}
+
+#[test]
 fn a_deck_without_a_mesh_still_reads_for_its_materials() {
     let d = parse(
         "m.toml",
@@ -1015,7 +1042,7 @@ fn hydro_output_and_material_errors() {
     let amr = |line: &str| section("[amr]\n", line);
     let diag = |line: &str| section("[diagnostics]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 24] = [
+    let cases: [(String, K, u32, &str, &str); 26] = [
         (diag("target = [\"rock\"]\nsurface = \"1 cm\"\n"), K::UnknownMaterial, 11, "diagnostics.target[0]", "no material named `rock`"),
         (diag("threshold = 1.5\ntarget = [\"al\"]\nsurface = \"1 cm\"\n"), K::Unphysical, 13, "diagnostics.threshold", "expected a volume fraction in (0, 1), got 1.5"),
         (diag("surface = \"3 cm\"\ntarget = [\"al\"]\n"), K::Unphysical, 11, "diagnostics.surface", "expected a height inside the mesh, 0 to 0.02 m along its last axis, got 0.03 m"),
@@ -1040,6 +1067,8 @@ fn hydro_output_and_material_errors() {
         (output("history_interval = \"-1 us\"\n"), K::Unphysical, 20, "output.history_interval", "expected an interval > 0, got -0.000001 s (from \"-1 us\")"),
         (output("plot_interval = \"5 m\"\n"), K::WrongUnit, 17, "output.plot_interval", "a time is expected"),
         (output("directory = \"\"\n"), K::WrongType, 13, "output.directory", "expected a non-empty directory name"),
+        (output("plot_cycles = 0\n"), K::Unphysical, 15, "output.plot_cycles", "expected a number of cycles from 1 to 1000000000, got 0"),
+        (output("history_cycles = -3\n"), K::Unphysical, 18, "output.history_cycles", "got -3"),
     ];
     for (text, kind, col, key, part) in &cases {
         check(&error(text), *kind, (17, *col), key, &[part]);

@@ -277,6 +277,12 @@ pub(crate) struct OutputInput {
     pub(crate) plot_interval: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::time::deserialize")]
     pub(crate) checkpoint_interval: Option<f64>,
+    #[serde(default)]
+    pub(crate) history_cycles: Option<i64>,
+    #[serde(default)]
+    pub(crate) plot_cycles: Option<i64>,
+    #[serde(default)]
+    pub(crate) checkpoint_cycles: Option<i64>,
 }
 
 /// A quantity whose dimension is known only once the mesh is (`deposit_energy`: J per radian

@@ -297,18 +297,32 @@ pub struct OutputSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub directory: Option<String>,
     /// Simulated time between history rows, s (default: `end_time / 200` when the run has an
-    /// end time).
+    /// end time and `history_cycles` is not given).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub history_interval: Option<f64>,
     /// Simulated time between plotfiles, s (default: `end_time / 20` when the run has an end
-    /// time; a plotfile is also written at the start and at the end).
+    /// time and `plot_cycles` is not given; a plotfile is also written at the start and at
+    /// the end).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plot_interval: Option<f64>,
-    /// Simulated time between checkpoints, s (default: `end_time / 10`; one more is written
-    /// at the end). The run keeps the latest in `checkpoint.ckpt`.
+    /// Simulated time between checkpoints, s (default: `end_time / 10` when
+    /// `checkpoint_cycles` is not given; one more is written at the end). The run keeps the
+    /// latest in `checkpoint.ckpt`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub checkpoint_interval: Option<f64>,
+    /// Cycles between history rows (a row is written when either cadence is due).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub history_cycles: Option<u64>,
+    /// Cycles between plotfiles (a plotfile is written when either cadence is due).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plot_cycles: Option<u64>,
+    /// Cycles between checkpoints (a checkpoint is written when either cadence is due).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_cycles: Option<u64>,
 }
+
+/// Largest output cadence in cycles a deck may ask for.
+pub const MAX_OUTPUT_CYCLES: i64 = 1_000_000_000;
 
 /// Number of checkpoint intervals over a run when `checkpoint_interval` is not given.
 pub const DEFAULT_CHECKPOINTS: f64 = 10.0;
@@ -1159,17 +1173,41 @@ pub(super) fn output(
         "an interval",
         "s",
     )?;
+    let cycles = |key: &str, v: Option<i64>| -> Result<Option<u64>, DeckError> {
+        match v {
+            Some(n) if !(1..=MAX_OUTPUT_CYCLES).contains(&n) => Err(ctx.value_error(
+                DeckErrorKind::Unphysical,
+                &base.key(key),
+                format!("expected a number of cycles from 1 to {MAX_OUTPUT_CYCLES}, got {n}"),
+            )),
+            v => Ok(v.map(|n| n as u64)),
+        }
+    };
+    let history_cycles = cycles("history_cycles", o.history_cycles)?;
+    let plot_cycles = cycles("plot_cycles", o.plot_cycles)?;
+    let checkpoint_cycles = cycles("checkpoint_cycles", o.checkpoint_cycles)?;
+    // A cadence in cycles alone replaces the default cadence in time; both given, either
+    // one that is due writes.
+    let default_time = |given: Option<f64>, by_cycles: Option<u64>, n: f64| {
+        given.or_else(|| {
+            by_cycles
+                .is_none()
+                .then_some(run.end_time.map(|t| t / n))
+                .flatten()
+        })
+    };
     Ok(OutputSpec {
         directory: Some(o.directory.unwrap_or_else(|| format!("out/{}", run.name))),
-        history_interval: o
-            .history_interval
-            .or_else(|| run.end_time.map(|t| t / DEFAULT_HISTORY_ROWS)),
-        plot_interval: o
-            .plot_interval
-            .or_else(|| run.end_time.map(|t| t / DEFAULT_PLOTFILES)),
-        checkpoint_interval: o
-            .checkpoint_interval
-            .or_else(|| run.end_time.map(|t| t / DEFAULT_CHECKPOINTS)),
+        history_interval: default_time(o.history_interval, history_cycles, DEFAULT_HISTORY_ROWS),
+        plot_interval: default_time(o.plot_interval, plot_cycles, DEFAULT_PLOTFILES),
+        checkpoint_interval: default_time(
+            o.checkpoint_interval,
+            checkpoint_cycles,
+            DEFAULT_CHECKPOINTS,
+        ),
+        history_cycles,
+        plot_cycles,
+        checkpoint_cycles,
     })
 }
 
