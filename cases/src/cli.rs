@@ -27,16 +27,18 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a deck file (uniform or adaptive mesh, `[amr]`). Writes the resolved deck,
-    /// history.csv, summary.json and fields.png to the output directory. Built-in benchmark
-    /// cases by name (see `didymos cases`) are not available yet.
+    /// Run a deck file (uniform or adaptive mesh, `[amr]`) or a built-in benchmark case by name
+    /// (`didymos cases` lists them; `--cppr` sets its resolution, default 20). Writes the
+    /// resolved deck, history.csv, summary.json, plots, plotfiles and checkpoints to the
+    /// output directory.
     Run {
         /// Built-in case name or path to a deck (.toml).
         case_or_deck: String,
         /// Override a deck value: --set path.to.key=value (repeatable; unit strings allowed).
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
-        /// Finest-level resolution in cells per projectile radius (shorthand override).
+        /// Finest-level resolution of a built-in case in cells per projectile radius: 5, 10,
+        /// 20 (default), 40 or 80.
         #[arg(long)]
         cppr: Option<u32>,
         /// Stop time, e.g. "400 us" (shorthand for --set run.end_time=...).
@@ -70,20 +72,32 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// AMR convergence study: run a case at several resolutions, tabulate depth, diameter and
-    /// β at 100 and 400 µs with observed orders and Richardson extrapolation.
-    ///
-    /// Not available yet: needs the hydro solver, AMR and the crater diagnostics.
+    /// AMR convergence study: run a built-in case at several resolutions, then tabulate depth,
+    /// diameter and each β at 100 and 400 µs with observed orders and Richardson
+    /// extrapolation (convergence.csv, convergence.md) and plot all resolutions with the
+    /// published values (convergence.png).
     Converge {
         /// Built-in case name.
         case: String,
         /// Resolutions in cells per projectile radius, comma separated (e.g. 5,10,20).
         #[arg(long, value_delimiter = ',', default_value = "5,10,20")]
         cppr: Vec<u32>,
+        /// Override a deck value of every run: --set path.to.key=value (repeatable).
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// Stop time of every run, e.g. "100 us" (shorthand for --set run.end_time=...).
+        #[arg(long)]
+        end_time: Option<String>,
+        /// Runs at once (the cores are shared between them; default 1: one run at a time on
+        /// every core).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Output directory of the study (default: out/<case>-convergence).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
-    /// Print a run's crater and β figures beside the published inter-code spread.
-    ///
-    /// Not available yet: needs runs with crater diagnostics.
+    /// Print a run's crater and β figures at 100 and 400 µs beside the published rows of
+    /// Stickle et al. (2020) Table 6 and the inter-code range widened by 5 %.
     Compare {
         /// Run directory (holds summary.json).
         run_dir: PathBuf,
@@ -106,31 +120,12 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
             if let Some(t) = end_time {
                 set.push(format!("run.end_time={t}"));
             }
-            if let Some(case) = catalog::find(&case_or_deck) {
-                return Err(CommandError::NotAvailable(format!(
-                    "benchmark case `{}` ({}) is not available yet: it arrives with the benchmark-cases \
-                     release; decks under cases/decks/ run now with `didymos run <deck.toml>`",
-                    case.name, case.summary
-                )));
-            }
-            let path = PathBuf::from(&case_or_deck);
-            if !path.exists() && !case_or_deck.ends_with(".toml") {
-                return Err(CommandError::Input(format!(
-                    "`{case_or_deck}` is neither a built-in case ({}) nor a deck file",
-                    catalog::CASES
-                        .iter()
-                        .map(|c| c.name)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )));
-            }
-            let deck = didymos_io::deck::load_deck(&path, &set)?;
-            if cppr.is_some() {
-                return Err(CommandError::Input(
-                    "--cppr applies to built-in benchmark cases; for a deck set mesh.cells instead"
-                        .into(),
-                ));
-            }
+            let deck = if catalog::find(&case_or_deck).is_some() {
+                let case = crate::benchmark::runnable_case(&case_or_deck)?;
+                crate::benchmark::case_deck(case, cppr, &set)?
+            } else {
+                deck_file(&case_or_deck, &set, cppr)?
+            };
             let summary = crate::run::run_deck(&deck, out.as_deref())?;
             println!(
                 "{}: t = {:.6e} s after {} cycles on {} cells in {:.1} s ({:.3e} cell updates/s/core, {} threads)\n\
@@ -154,18 +149,24 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
             Ok(())
         }
         Command::Cases => {
-            println!("{:<14} {:<10} description", "case", "runnable");
+            println!(
+                "{:<14} {:<10} {:<10} description",
+                "case", "runnable", "end time"
+            );
             for c in catalog::CASES {
                 println!(
-                    "{:<14} {:<10} {}",
+                    "{:<14} {:<10} {:<10} {}",
                     c.name,
                     if c.runnable { "yes" } else { "not yet" },
+                    c.end_time,
                     c.summary
                 );
             }
             println!(
-                "\nCases from Stickle et al. (2020), Icarus 338, 113446. None runs in this build: \
-                 the hydro solver arrives with the single-level hydro release."
+                "\nCases from Stickle et al. (2020), Icarus 338, 113446. Run one with \
+                 `didymos run <case> [--cppr 5|10|20|40|80] [--end-time T] [--out DIR]` \
+                 (default 20 cppr); `didymos converge <case> --cppr 5,10,20` runs a \
+                 convergence study."
             );
             Ok(())
         }
@@ -188,15 +189,53 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
             );
             Ok(())
         }
-        Command::Converge { case, cppr } => Err(CommandError::NotAvailable(format!(
-            "convergence study of `{case}` at cppr {cppr:?} is not available yet: it needs the \
-             hydro solver, AMR and the crater diagnostics"
-        ))),
-        Command::Compare { run_dir } => Err(CommandError::NotAvailable(format!(
-            "cannot compare {}: run summaries with crater and β figures arrive with the \
-             diagnostics release",
-            run_dir.display()
-        ))),
+        Command::Converge {
+            case,
+            cppr,
+            mut set,
+            end_time,
+            jobs,
+            out,
+        } => {
+            if let Some(t) = end_time {
+                set.push(format!("run.end_time={t}"));
+            }
+            let case = crate::benchmark::runnable_case(&case)?;
+            let report = crate::benchmark::converge(case, &cppr, &set, out.as_deref(), jobs)?;
+            print!("{}", report.markdown);
+            println!("\nwritten to {}", report.dir.display());
+            Ok(())
+        }
+        Command::Compare { run_dir } => {
+            print!("{}", crate::benchmark::compare(&run_dir)?);
+            Ok(())
+        }
         Command::Hugoniot(args) => hugoniot_cmd::run(&args),
     }
+}
+
+/// Reads a deck file for `didymos run` (`--cppr` belongs to the built-in cases).
+fn deck_file(
+    case_or_deck: &str,
+    set: &[String],
+    cppr: Option<u32>,
+) -> Result<didymos_io::deck::Deck, CommandError> {
+    let path = PathBuf::from(&case_or_deck);
+    if !path.exists() && !case_or_deck.ends_with(".toml") {
+        return Err(CommandError::Input(format!(
+            "`{case_or_deck}` is neither a built-in case ({}) nor a deck file",
+            catalog::CASES
+                .iter()
+                .map(|c| c.name)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    let deck = didymos_io::deck::load_deck(&path, set)?;
+    if cppr.is_some() {
+        return Err(CommandError::Input(
+            "--cppr applies to built-in benchmark cases; for a deck set mesh.cells instead".into(),
+        ));
+    }
+    Ok(deck)
 }

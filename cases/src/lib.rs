@@ -1,6 +1,7 @@
 //! The `didymos` package: built-in benchmark cases, the run driver, convergence studies,
 //! plotting of time series and material curves, and the command line.
 
+pub mod benchmark;
 pub mod catalog;
 pub mod cli;
 pub mod error;

@@ -376,6 +376,7 @@ fn run_dim<const D: usize>(
                 })
                 .collect(),
             gradient: a.gradient_refine.zip(a.gradient_derefine),
+            shock_level: a.shock_level,
             regions: a
                 .regions
                 .iter()

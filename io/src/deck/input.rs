@@ -102,6 +102,8 @@ pub(crate) struct AmrInput {
     #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
     pub(crate) gradient_derefine: Option<f64>,
     #[serde(default)]
+    pub(crate) shock_level: Option<i64>,
+    #[serde(default)]
     pub(crate) regions: Vec<AmrRegionInput>,
 }
 

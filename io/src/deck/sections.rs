@@ -1266,6 +1266,10 @@ pub struct AmrSpec {
     /// threshold.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gradient_derefine: Option<f64>,
+    /// Highest level the shock criteria (Löhner, gradient) refine to, 0 to `max_level`;
+    /// default `max_level`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shock_level: Option<u32>,
     /// Geometric regions.
     pub regions: Vec<AmrRegion>,
 }
@@ -1307,6 +1311,7 @@ impl Default for AmrSpec {
             mixed_cells: false,
             gradient_refine: None,
             gradient_derefine: None,
+            shock_level: None,
             regions: Vec::new(),
         }
     }
@@ -1463,7 +1468,12 @@ pub(super) fn amr(
             radius,
         });
     }
+    let shock_level = match a.shock_level {
+        Some(l) => Some(int("shock_level", Some(l), 0, max_level as i64, 0)? as u32),
+        None => None,
+    };
     Ok(AmrSpec {
+        shock_level,
         max_level,
         regrid_interval,
         buffer,

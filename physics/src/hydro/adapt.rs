@@ -83,6 +83,12 @@ pub struct AmrConfig {
     /// change of the field per cell); `None`: off. The normalisation floor is 10⁻³ of the
     /// field's largest magnitude on the mesh.
     pub gradient: Option<(f64, f64)>,
+    /// Highest level the shock criteria (Löhner, gradient) refine to: at this level they hold
+    /// a block (keep), above it they do not act; `None`: `max_level`. Material, interface and
+    /// region criteria are not capped. As the refinement indicators of CTH can be limited
+    /// per indicator: a shock that has left the crater need not be followed at the finest
+    /// level across the whole mesh.
+    pub shock_level: Option<u32>,
     /// Geometric regions.
     pub regions: Vec<RegionSpec>,
 }
@@ -101,6 +107,7 @@ impl Default for AmrConfig {
             fields: vec![TagField::Density],
             lohner: Some((0.8, 0.2)),
             gradient: None,
+            shock_level: None,
             regions: Vec::new(),
         }
     }
@@ -363,16 +370,34 @@ impl<const D: usize> Adaptor<D> {
                 if cfg.mixed_cells && nm > 1 {
                     tag_mixed_cells(&views, &layout, 1e-6, &mut tags).map_err(err)?;
                 }
-                for (field, on, floor) in [(&rho, need_rho, floors.0), (&p, need_p, floors.1)] {
-                    if !on {
-                        continue;
+                let shock_top = cfg.shock_level.unwrap_or(cfg.max_level);
+                if shock && id.level <= shock_top {
+                    // At the cap the shock criteria tag into their own marks, which hold the
+                    // level but do not refine.
+                    let mut own = if id.level == shock_top {
+                        vec![Tag::Clear; tags.len()]
+                    } else {
+                        Vec::new()
+                    };
+                    let into = if id.level == shock_top {
+                        &mut own
+                    } else {
+                        &mut tags
+                    };
+                    for (field, on, floor) in [(&rho, need_rho, floors.0), (&p, need_p, floors.1)] {
+                        if !on {
+                            continue;
+                        }
+                        if let Some(params) = &lohner {
+                            tag_lohner(field, &layout, params, into).map_err(err)?;
+                        }
+                        if let Some(th) = gradient {
+                            let gp = GradientParams::new(floor, th).map_err(err)?;
+                            tag_normalized_gradient(field, &layout, &gp, into).map_err(err)?;
+                        }
                     }
-                    if let Some(params) = &lohner {
-                        tag_lohner(field, &layout, params, &mut tags).map_err(err)?;
-                    }
-                    if let Some(th) = gradient {
-                        let gp = GradientParams::new(floor, th).map_err(err)?;
-                        tag_normalized_gradient(field, &layout, &gp, &mut tags).map_err(err)?;
+                    for (t, o) in tags.iter_mut().zip(&own) {
+                        *t = (*t).max((*o).min(Tag::Keep));
                     }
                 }
                 let lg = lvl.geom.level(b.level);

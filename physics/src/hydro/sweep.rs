@@ -1053,7 +1053,9 @@ pub fn sweep(
             });
         }
         // Ghost cells are some other block's interior (or a mirror): only the interior counts.
-        if i >= NG && i < n - NG {
+        // Cells of nothing but the fill do not limit the step, as they do not in the CFL
+        // condition (decision note 0008).
+        if i >= NG && i < n - NG && !fill_only(pc, mats, i) {
             stats.max_volume_change = stats.max_volume_change.max(((vl - v) / v).abs());
         }
         pc.scratch.vol_l[i] = vl;
