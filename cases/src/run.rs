@@ -55,6 +55,9 @@ pub struct RunSummary {
     pub plotfiles: u32,
     /// Wall time spent writing them, s.
     pub plotfile_seconds: f64,
+    /// Peak resident memory of the process so far, bytes (Linux `VmHWM`; absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_memory_bytes: Option<u64>,
     /// The impact diagnostics at the end, with a `[diagnostics]` section.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub impact: Option<ImpactSummary>,
@@ -469,6 +472,8 @@ fn run_dim<const D: usize>(
         (None, _) => None,
     };
     let out = &deck.output;
+    // Levels of the history's cell counts: every level the deck allows.
+    let levels = deck.amr.max_level + 1;
     let history_dt = match (out.history_interval, out.history_cycles) {
         (Some(t), _) => t,
         (None, Some(_)) => f64::INFINITY,
@@ -515,12 +520,12 @@ fn run_dim<const D: usize>(
         next_ckpt = ckpt_dt;
         cell_updates = 0.0f64;
         history = String::new();
-        history_header(&mut history, &lvl);
+        history_header(&mut history, &lvl, levels);
         if impact.is_some() {
             ImpactDiagnostics::header(&mut history);
         }
         history.push('\n');
-        history_row(&mut history, &lvl, &t0, &t0, 0.0);
+        history_row(&mut history, &lvl, levels, &t0, &t0, 0.0);
         if let Some(d) = impact.as_mut() {
             d.row(&mut history, &lvl)?;
         }
@@ -603,7 +608,7 @@ fn run_dim<const D: usize>(
         let history_due = lvl.time >= next_history * (1.0 - 1e-12);
         if history_due || cycle_due(out.history_cycles, lvl.cycle) || lvl.time >= t_end {
             let t = lvl.totals();
-            history_row(&mut history, &lvl, &t0, &t, dt);
+            history_row(&mut history, &lvl, levels, &t0, &t, dt);
             if let Some(d) = impact.as_mut() {
                 let _span = tracing::debug_span!("diagnostics").entered();
                 d.row(&mut history, &lvl)?;
@@ -716,6 +721,7 @@ fn run_dim<const D: usize>(
         fill_energy_fraction: lvl.budget.fill_energy / t0.energy().abs().max(1e-300),
         plotfiles: plot_n,
         plotfile_seconds: plot_seconds,
+        peak_memory_bytes: peak_memory(),
         impact: impact.as_ref().and_then(|d| {
             let last = *d.rows.last()?;
             let max = d
@@ -749,8 +755,19 @@ fn cells_per_level<const D: usize>(lvl: &Level<D>) -> Vec<u64> {
     out
 }
 
-fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>) {
-    let _ = write!(s, "time[s],cycle[-],dt[s],cells_level0[-]");
+/// The process's peak resident set size, bytes, from `/proc/self/status` (Linux).
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>, levels: u32) {
+    let _ = write!(s, "time[s],cycle[-],dt[s],cells[-]");
+    for l in 0..levels {
+        let _ = write!(s, ",cells_level{l}[-]");
+    }
     for m in &lvl.materials {
         let _ = write!(s, ",mass_{}[kg],internal_energy_{}[J]", m.name, m.name);
     }
@@ -764,9 +781,25 @@ fn history_header<const D: usize>(s: &mut String, lvl: &Level<D>) {
     );
 }
 
-fn history_row<const D: usize>(s: &mut String, lvl: &Level<D>, t0: &Totals, t: &Totals, dt: f64) {
+fn history_row<const D: usize>(
+    s: &mut String,
+    lvl: &Level<D>,
+    levels: u32,
+    t0: &Totals,
+    t: &Totals,
+    dt: f64,
+) {
     let cells: u64 = lvl.blocks.iter().map(|b| b.interior.num_cells()).sum();
     let _ = write!(s, "{:.9e},{},{:.6e},{}", lvl.time, lvl.cycle, dt, cells);
+    for l in 0..levels {
+        let n: u64 = lvl
+            .blocks
+            .iter()
+            .filter(|b| b.level == l)
+            .map(|b| b.interior.num_cells())
+            .sum();
+        let _ = write!(s, ",{n}");
+    }
     for m in 0..lvl.nmat() {
         let _ = write!(s, ",{:.12e},{:.12e}", t.mass[m], t.internal[m]);
     }

@@ -1,0 +1,134 @@
+//! The benchmark tooling: the published bands of Stickle et al. (2020) Table 6 as the
+//! acceptance figures quote them, the Richardson extrapolation on a sequence with a known
+//! order, the interpolation of a run's history at the comparison times, the resolution
+//! choices of `--cppr`, and `didymos compare` on a constructed run directory.
+
+use didymos::benchmark::{compare, published_band, richardson, tables, History, Measures, TABLE6};
+use didymos::catalog::{cppr_overrides, find};
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+#[test]
+fn published_bands_are_the_table_6_ranges_widened_by_5_percent() {
+    // The issue's figures, rounded to the table's 0.01: 100 µs depth 2.90–3.36 cm, diameter
+    // 5.10–5.82 cm, β 3.82–6.77; 400 µs depth 4.63–5.46, diameter 7.98–9.65, β 8.25–10.73.
+    let cases = [
+        (100e-6, 0, (2.90, 3.36)),
+        (100e-6, 1, (5.10, 5.82)),
+        (100e-6, 2, (3.82, 6.77)),
+        (400e-6, 0, (4.63, 5.46)),
+        (400e-6, 1, (7.98, 9.65)),
+        (400e-6, 2, (8.25, 10.73)),
+    ];
+    for (t, q, (lo, hi)) in cases {
+        let (l, h) = match q {
+            0 => published_band(t, |r| r.depth),
+            1 => published_band(t, |r| r.diameter),
+            _ => published_band(t, |r| Some(r.beta)),
+        }
+        .unwrap();
+        let s = if q < 2 { 100.0 } else { 1.0 };
+        assert!(
+            close(l * s, lo, 0.006) && close(h * s, hi, 0.006),
+            "{t} {q}: {l} {h}"
+        );
+    }
+    assert_eq!(TABLE6.len(), 9);
+}
+
+#[test]
+fn richardson_recovers_a_known_order_and_limit() {
+    // f(h) = 3 + 0.5 h^1.5 at h = 4, 2, 1: order 1.5, limit 3 (to round-off).
+    let f: Vec<f64> = [4.0f64, 2.0, 1.0]
+        .iter()
+        .map(|h| 3.0 + 0.5 * h.powf(1.5))
+        .collect();
+    let (p, lim) = richardson(&f).unwrap();
+    assert!(close(p, 1.5, 1e-12) && close(lim, 3.0, 1e-12), "{p} {lim}");
+    // Oscillating differences: no asymptotic range, no order.
+    assert!(richardson(&[1.0, 2.0, 1.5]).is_none());
+    assert!(richardson(&[1.0, 2.0]).is_none());
+}
+
+#[test]
+fn cppr_choices() {
+    assert_eq!(
+        cppr_overrides(20).unwrap(),
+        vec![
+            "amr.max_level=4".to_string(),
+            "amr.shock_level=3".to_string()
+        ]
+    );
+    assert_eq!(cppr_overrides(5).unwrap()[0], "amr.max_level=2");
+    assert_eq!(cppr_overrides(80).unwrap()[0], "amr.max_level=6");
+    for bad in [0, 1, 3, 7, 15, 30, 160] {
+        let e = cppr_overrides(bad).unwrap_err();
+        assert!(e.contains("expected one of 5, 10, 20, 40, 80"), "{e}");
+    }
+    assert!(find("case1a").unwrap().runnable && !find("case2").unwrap().runnable);
+}
+
+/// A run directory with a summary and a history whose measures are linear in time: compare
+/// must read them back, interpolate at 100 µs and say which bands they fall in.
+#[test]
+fn compare_reads_a_run_and_places_it_in_the_bands() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"name": "case1a-20cppr", "time": 2e-4}"#,
+    )
+    .unwrap();
+    let mut h = String::from(
+        "time[s],cycle[-],crater_depth_simple[m],crater_diameter_simple[m],crater_depth_robust[m],\
+         crater_diameter_robust[m],beta_boundary_flux[-],beta_cth_v90[-],beta_plane_crossing[-]\n",
+    );
+    for k in 0..=20 {
+        let t = k as f64 * 1e-5;
+        // At 100 µs: depth 3.1 cm, diameter 5.0 cm (below the band), β 5 / 4 / 3.
+        let w = t / 1e-4;
+        h.push_str(&format!(
+            "{t:e},{k},{},{},{},{},{},{},{}\n",
+            0.031 * w,
+            0.05 * w,
+            0.031 * w,
+            0.05 * w,
+            1.0 + 4.0 * w,
+            1.0 + 3.0 * w,
+            1.0 + 2.0 * w
+        ));
+    }
+    std::fs::write(dir.path().join("history.csv"), h).unwrap();
+    let hist = History::read(dir.path()).unwrap();
+    let m = hist.at(1e-4).unwrap();
+    assert!(close(m.depth, 0.031, 1e-15) && close(m.beta_boundary_flux, 5.0, 1e-12));
+    let mid: Measures = hist.at(1.05e-4).unwrap();
+    assert!(close(mid.diameter, 0.0525, 1e-15), "{}", mid.diameter);
+    assert!(hist.at(3e-4).is_none());
+    let text = compare(dir.path()).unwrap();
+    println!("{text}");
+    assert!(
+        text.contains("depth inside, diameter OUTSIDE, β inside"),
+        "{text}"
+    );
+    assert!(text.contains("the run ends before 400 µs"), "{text}");
+    // The convergence table of three copies at "5, 10, 20 cppr": no order (equal values).
+    let (csv, md) = tables(
+        find("case1a").unwrap(),
+        &[5, 10, 20],
+        &[hist.clone(), hist.clone(), hist],
+    );
+    assert!(csv.lines().count() == 1 + 5, "{csv}");
+    assert!(
+        md.contains("| depth (robust) [cm] | 3.100 | 3.100 | 3.100 | - | - | 2.90-3.36 |"),
+        "{md}"
+    );
+}
+
+#[test]
+fn compare_on_a_directory_without_a_run_is_an_input_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = compare(dir.path()).unwrap_err();
+    assert!(e.to_string().contains("summary.json"), "{e}");
+}
