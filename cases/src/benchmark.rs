@@ -458,13 +458,16 @@ pub struct ConvergeReport {
 }
 
 /// `didymos converge CASE --cppr 5,10,20`: runs the case at each resolution (`jobs` at a time,
-/// the cores shared between them; results do not depend on the thread count), then writes
+/// the cores shared between them; results do not depend on the thread count), tabulates the
+/// measures at `times` (s; the paper's [`COMPARISON_TIMES`] by default on the command line),
+/// then writes
 /// `convergence.csv`, `convergence.md` and `convergence.png` into `out` (default
 /// `out/<case>-convergence`). Each run keeps its own directory `<out>/<case>-<N>cppr`.
 pub fn converge(
     case: &CaseInfo,
     cpprs: &[u32],
     set: &[String],
+    times: &[f64],
     out: Option<&Path>,
     jobs: usize,
 ) -> Result<ConvergeReport, CommandError> {
@@ -538,7 +541,7 @@ pub fn converge(
         .iter()
         .map(|d| History::read(d))
         .collect::<Result<_, _>>()?;
-    let (csv, md) = tables(case, &sorted, &histories);
+    let (csv, md) = tables(case, &sorted, &histories, times);
     std::fs::create_dir_all(&dir)
         .map_err(|e| CommandError::Failed(format!("{}: {e}", dir.display())))?;
     didymos_io::atomic::write_bytes(&dir.join("convergence.csv"), csv.as_bytes())?;
@@ -547,26 +550,31 @@ pub fn converge(
     Ok(ConvergeReport { markdown: md, dir })
 }
 
-/// The convergence tables (CSV, Markdown) of runs at `cpprs` (ascending).
-pub fn tables(case: &CaseInfo, cpprs: &[u32], histories: &[History]) -> (String, String) {
+/// The convergence tables (CSV, Markdown) of runs at `cpprs` (ascending), at `times` (s).
+pub fn tables(
+    case: &CaseInfo,
+    cpprs: &[u32],
+    histories: &[History],
+    times: &[f64],
+) -> (String, String) {
     let mut csv = String::from("time[s],quantity,unit");
     for c in cpprs {
         let _ = write!(csv, ",cppr_{c}");
     }
     csv.push_str(",observed_order[-],richardson\n");
     let mut md = format!(
-        "# Convergence of {} ({})\n\nValues at the paper's comparison times by resolution \
+        "# Convergence of {} ({})\n\nValues at the comparison times by resolution \
          (cells per projectile radius at the finest level); observed order and Richardson \
          extrapolation from the three finest (refinement ratio 2), where the differences are \
          of one sign. Published Case 1a range: Stickle et al. (2020) Table 6.\n",
         case.name, case.summary
     );
-    for &t in &COMPARISON_TIMES {
+    for &t in times {
         let at: Vec<Option<Measures>> = histories.iter().map(|h| h.at(t)).collect();
         if at.iter().all(Option::is_none) {
             continue;
         }
-        let _ = write!(md, "\n## t = {:.0} µs\n\n| quantity |", t * 1e6);
+        let _ = write!(md, "\n## t = {} µs\n\n| quantity |", t * 1e6);
         for c in cpprs {
             let _ = write!(md, " {c} cppr |");
         }

@@ -88,6 +88,9 @@ pub enum Command {
         /// Stop time of every run, e.g. "100 us" (shorthand for --set run.end_time=...).
         #[arg(long)]
         end_time: Option<String>,
+        /// Times of the tables, comma separated (default: the paper's 100 and 400 µs).
+        #[arg(long, value_delimiter = ',', default_value = "100 us,400 us")]
+        at: Vec<String>,
         /// Runs at once (the cores are shared between them; default 1: one run at a time on
         /// every core).
         #[arg(long, default_value_t = 1)]
@@ -194,14 +197,29 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
             cppr,
             mut set,
             end_time,
+            at,
             jobs,
             out,
         } => {
             if let Some(t) = end_time {
                 set.push(format!("run.end_time={t}"));
             }
+            let times = at
+                .iter()
+                .map(|t| {
+                    didymos_physics::units::parse_quantity(t, didymos_physics::units::Kind::Time)
+                        .ok()
+                        .filter(|v| *v > 0.0)
+                        .ok_or_else(|| {
+                            CommandError::Input(format!(
+                                "--at: `{t}` is not a time > 0 (e.g. \"100 us\")"
+                            ))
+                        })
+                })
+                .collect::<Result<Vec<f64>, _>>()?;
             let case = crate::benchmark::runnable_case(&case)?;
-            let report = crate::benchmark::converge(case, &cppr, &set, out.as_deref(), jobs)?;
+            let report =
+                crate::benchmark::converge(case, &cppr, &set, &times, out.as_deref(), jobs)?;
             print!("{}", report.markdown);
             println!("\nwritten to {}", report.dir.display());
             Ok(())

@@ -118,6 +118,7 @@ fn compare_reads_a_run_and_places_it_in_the_bands() {
         find("case1a").unwrap(),
         &[5, 10, 20],
         &[hist.clone(), hist.clone(), hist],
+        &didymos::benchmark::COMPARISON_TIMES,
     );
     assert!(csv.lines().count() == 1 + 5, "{csv}");
     assert!(
@@ -131,4 +132,42 @@ fn compare_on_a_directory_without_a_run_is_an_input_error() {
     let dir = tempfile::tempdir().unwrap();
     let e = compare(dir.path()).unwrap_err();
     assert!(e.to_string().contains("summary.json"), "{e}");
+}
+
+/// `didymos converge` end to end on a short run: Case 1a at 5 and 10 cppr to 3 µs, one run at
+/// a time and then both at once; tables at 1, 2 and 3 µs. Each table value must equal the
+/// run's own history interpolated at that time, the files must exist, and the two schedules
+/// must give the same tables byte for byte (results do not depend on the thread count).
+#[test]
+fn converge_tabulates_its_runs() {
+    let case = find("case1a").unwrap();
+    let set = vec!["run.end_time=3 us".to_string()];
+    let times = [1e-6, 2e-6, 3e-6];
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    let ra = didymos::benchmark::converge(case, &[10, 5], &set, &times, Some(a.path()), 1)
+        .unwrap_or_else(|e| panic!("{e}"));
+    didymos::benchmark::converge(case, &[5, 10], &set, &times, Some(b.path()), 2)
+        .unwrap_or_else(|e| panic!("{e}"));
+    println!("{}", ra.markdown);
+    for f in ["convergence.csv", "convergence.md", "convergence.png"] {
+        assert!(a.path().join(f).exists(), "{f} missing");
+    }
+    let csv_a = std::fs::read(a.path().join("convergence.csv")).unwrap();
+    let csv_b = std::fs::read(b.path().join("convergence.csv")).unwrap();
+    assert!(csv_a == csv_b, "the tables depend on the schedule");
+    let h10 = History::read(&a.path().join("case1a-10cppr")).unwrap();
+    let text = String::from_utf8(csv_a).unwrap();
+    // Row "2e-6,depth (robust),cm,<5 cppr>,<10 cppr>,..."
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("2e-6,depth (robust)"))
+        .unwrap_or_else(|| panic!("{text}"));
+    let v10: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
+    let expect = h10.at(2e-6).unwrap().depth * 100.0;
+    assert!(
+        (v10 - expect).abs() <= 1e-6 * expect.abs().max(1e-3),
+        "{v10} vs {expect}"
+    );
+    assert_eq!(text.lines().count(), 1 + 3 * 5);
 }
