@@ -495,8 +495,19 @@ pub fn converge(
         .iter()
         .map(|(c, _)| dir.join(format!("{}-{c}cppr", case.name)))
         .collect();
+    // A run directory that already holds the finished run of the same deck (a study resumed,
+    // or extended by a resolution) is kept, not run again.
+    let done: Vec<bool> = decks
+        .iter()
+        .zip(&run_dirs)
+        .map(|((_, d), dir)| finished_run_of(d, dir))
+        .collect();
     // Popped from the back: finest first, so the longest run starts at once.
-    let next = std::sync::Mutex::new((0..decks.len()).collect::<Vec<usize>>());
+    let next = std::sync::Mutex::new(
+        (0..decks.len())
+            .filter(|&k| !done[k])
+            .collect::<Vec<usize>>(),
+    );
     let results: std::sync::Mutex<Vec<Option<Result<(), CommandError>>>> =
         std::sync::Mutex::new((0..decks.len()).map(|_| None).collect());
     std::thread::scope(|scope| {
@@ -522,6 +533,7 @@ pub fn converge(
         .map_err(|_| CommandError::Failed("a convergence run panicked".into()))?;
     for (k, r) in results.into_iter().enumerate() {
         match r {
+            _ if done[k] => {}
             Some(Ok(())) => {}
             Some(Err(e)) => {
                 return Err(CommandError::Failed(format!(
@@ -548,6 +560,29 @@ pub fn converge(
     didymos_io::atomic::write_bytes(&dir.join("convergence.md"), md.as_bytes())?;
     plot(case, &sorted, &histories, &dir.join("convergence.png"))?;
     Ok(ConvergeReport { markdown: md, dir })
+}
+
+/// Whether `dir` holds a finished run (its summary written at the end) of `deck`: the resolved
+/// decks agree but for the output directory, and the run reached the deck's end time.
+fn finished_run_of(deck: &Deck, dir: &Path) -> bool {
+    let strip = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with("directory = "))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let Ok(written) = std::fs::read_to_string(dir.join("deck.resolved.toml")) else {
+        return false;
+    };
+    let Ok(summary) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return false;
+    };
+    let reached = serde_json::from_str::<serde_json::Value>(&summary)
+        .ok()
+        .and_then(|v| v["time"].as_f64())
+        .zip(deck.run.end_time)
+        .is_some_and(|(t, end)| t >= end * (1.0 - 1e-12));
+    reached && strip(&written) == strip(&deck.resolved_toml())
 }
 
 /// The convergence tables (CSV, Markdown) of runs at `cpprs` (ascending), at `times` (s).

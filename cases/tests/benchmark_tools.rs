@@ -170,4 +170,20 @@ fn converge_tabulates_its_runs() {
         "{v10} vs {expect}"
     );
     assert_eq!(text.lines().count(), 1 + 3 * 5);
+    // Run again into the same directory: both runs are reused (their histories untouched), the
+    // tables are the same; a longer end time runs them again.
+    let hist_file = a.path().join("case1a-10cppr/history.csv");
+    let stamp = std::fs::metadata(&hist_file).unwrap().modified().unwrap();
+    didymos::benchmark::converge(case, &[5, 10], &set, &times, Some(a.path()), 1)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        std::fs::metadata(&hist_file).unwrap().modified().unwrap(),
+        stamp
+    );
+    assert!(std::fs::read(a.path().join("convergence.csv")).unwrap() == text.as_bytes());
+    let longer = vec!["run.end_time=3.5 us".to_string()];
+    didymos::benchmark::converge(case, &[5], &longer, &times, Some(a.path()), 1)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let h5 = History::read(&a.path().join("case1a-5cppr")).unwrap();
+    assert!((h5.end - 3.5e-6).abs() < 1e-12, "{}", h5.end);
 }
