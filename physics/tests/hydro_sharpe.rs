@@ -613,27 +613,14 @@ fn sharpe_cavity_fluid_limit_rz() {
 //   scheme now in the sweep): stable; mean errors 4.5 % / 4.6 % at 0° (1.5a / 2a), 3.3 % /
 //   5.9 % at 45°, 65 % / 55 % at 90° (on the axis); largest errors 13 %, 7.8 %, 6.0 %, 11 %,
 //   98 %, 79 %. Off the axis the response is right to the accuracy of the fluid control; on
-//   the axis it is not (`sharpe_cavity_rz_off_axis` asserts the former);
-// - with the r-sweep's shear terms made exact next to the axis (s_rz linear in r between the
-//   r-weighted centroids, u_z linear in r² at the faces, ∂u_z/∂r = 2r̄ ∂u_z/∂(r²), the whole
-//   (1/r)∂(r s_rz)/∂r in the half step; hydro_axis.rs) and the mixed-cell hoop rate blended
-//   like the normal one (the sheet at the pole had D_rr ≈ −D_θθ and s_rz up to 260 MPa): mean
-//   errors 3.9 % / 3.9 % at 0°, 3.1 % / 4.6 % at 45°, 54 % / 53 % at 90°; largest 14 %, 8.5 %,
-//   5.4 %, 8.8 %, 82 %, 82 %; at 8 cells 13 %, 8.5 %, 6.6 %, 5.1 %, 79 %, 79 % (mean).
-// Started from the exact static state instead (static stresses, gas at p0, at rest), the 0° and
-// 45° stations stay within 9 % of u_static over 8.4 a/c_L while the axis station creeps by 90 %
-// of it, and the pressure in the solid just above the pole rises steadily to 17 MPa (0 at the
-// equator): the remaining defect is at the cavity wall at the pole, where the mixed cells lie
-// across the r-sweep next to the axis. The same static field without a cavity is in discrete
-// equilibrium next to the axis (hydro_axis.rs), and a hot sphere of the same aluminium (no
-// interface) gives the axis within 10 % of the mirror plane.
+//   the axis it is not (`sharpe_cavity_rz_off_axis` asserts the former).
 // A pressurised ball of the same aluminium (no gas, no mixed cells) shows the same direction
 // dependence with the upwind shear traction (displacement after the pulse 17 % low at 45°,
 // 38 % high at 90°; a fluid 1–5 %), so the error is in the strength terms in pure cells, not
 // in the cavity set-up, which the fluid control verifies.
 #[test]
-#[ignore = "fails on the axis: the elastic displacement at 90° is 53–54 % off (mean) while 0° \
-            and 45° are within 5 % (see the comment above the test)"]
+#[ignore = "fails on the axis: the elastic displacement at 90° is 55–65 % off (mean) while 0° \
+            and 45° are within 6 % (see the comment above the test)"]
 fn sharpe_cavity_rz() {
     let g = shear_from_bulk(RHO0 * C0 * C0, NU);
     let mut mean_err = Vec::new();
@@ -688,9 +675,8 @@ fn sharpe_cavity_rz() {
 // at a = 16 cells within 8 % of the static displacement (the fluid control's bound with the
 // same cavity surface, above), and the mean error falling from 8 to 16 cells at an observed
 // order above 0.7 (the staircase cavity surface is first order, as in the control).
-// Measured: mean errors at 16 cells 3.9 %, 3.9 % (0°, 1.5a and 2a), 3.1 %, 4.6 % (45°);
-// observed order 1.09 (before the near-axis shear terms were made exact: 4.5 %, 4.6 %, 3.3 %,
-// 5.9 %, order 0.82).
+// Measured: mean errors at 16 cells 4.5 %, 4.6 % (0°, 1.5a and 2a), 3.3 %, 5.9 % (45°);
+// observed order 0.82.
 #[test]
 fn sharpe_cavity_rz_off_axis() {
     let g = shear_from_bulk(RHO0 * C0 * C0, NU);

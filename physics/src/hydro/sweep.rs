@@ -585,44 +585,6 @@ fn material_point(
     pt
 }
 
-/// Geometry of face `k` of a radial pencil for the shear terms.
-#[derive(Clone, Copy, Debug)]
-struct ShearFace {
-    /// Distance between the r-weighted centroids of the two cells, m.
-    dc: f64,
-    /// Weight of the right cell in the value of a profile linear in r at the face.
-    w_s: f64,
-    /// Weight of the right cell in the value of a profile linear in r² at the face; at the
-    /// axis face, the weight of the second cell above the axis in the extrapolation.
-    w_v: f64,
-    /// Whether the face lies on the axis (its two cells are mirror images).
-    axis: bool,
-}
-
-impl ShearFace {
-    fn radial(xf: &[f64], k: usize) -> Self {
-        let (x0, x1, x2) = (xf[k - 1], xf[k], xf[k + 1]);
-        let (cl, cr) = (centroid(true, x0, x1), centroid(true, x1, x2));
-        let dc = cr - cl;
-        // r-weighted means of r² over the cells: (a² + b²)/2.
-        let (ml, mr) = (0.5 * (x0 * x0 + x1 * x1), 0.5 * (x1 * x1 + x2 * x2));
-        let axis = x1.abs() <= 1e-9 * (x2 - x0).abs();
-        let w_v = if axis {
-            let x3 = xf.get(k + 2).copied().unwrap_or(x2 + (x2 - x1));
-            let m2 = 0.5 * (x2 * x2 + x3 * x3);
-            mr / (m2 - mr)
-        } else {
-            (x1 * x1 - ml) / (mr - ml)
-        };
-        Self {
-            dc,
-            w_s: (x1 - cl) / dc,
-            w_v,
-            axis,
-        }
-    }
-}
-
 /// The cell deviators of this sweep (volume-fraction-weighted sums of the materials'
 /// deviatoric stresses, the mixed-cell rule of CTH and iSALE): the normal component along the
 /// sweep enters the Riemann problem as p − s_nn, so that the faces carry the normal stress;
@@ -700,30 +662,7 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
             let mass_of = |c: usize| -> f64 { (0..nm).map(|q| pc.mass[q * n + c]).sum() };
             let rho_f =
                 0.5 * (mass_of(k - 1) / pc.cell_volume(k - 1) + mass_of(k) / pc.cell_volume(k));
-            let geo = if pc.radial {
-                let mut g = ShearFace::radial(&pc.xf, k);
-                // A reflecting wall is a mirror, across which s_rz is odd: its traction is
-                // zero, as the mean of the cell and its image gives (the wall is not midway
-                // between their centroids away from the axis).
-                if (pc.wall[0] && k == NG) || (pc.wall[1] && k == n - NG) {
-                    g.w_s = 0.5;
-                }
-                Some(g)
-            } else {
-                None
-            };
-            let h = geo.map_or(0.5 * (pc.xf[k + 1] - pc.xf[k - 1]), |g| g.dc);
-            // The transverse velocity at the face: the mean, or in a radial sweep the value
-            // of the profile linear in r² through the two cells (the axial velocity is even
-            // in r), extrapolated from the two cells above the axis at the axis face.
-            let v_mean = match geo {
-                None => 0.5 * (vl + vr),
-                Some(g) if g.axis => {
-                    let v2 = if k + 1 < n { vel(k + 1) } else { vr };
-                    vr - (v2 - vr) * g.w_v
-                }
-                Some(g) => vl + g.w_v * (vr - vl),
-            };
+            let h = 0.5 * (pc.xf[k + 1] - pc.xf[k - 1]);
             let sc = &mut pc.scratch;
             let (pl, pr) = (sc.phi[k - 1], sc.phi[k]);
             let g_f = 0.5 * (sc.z_shear[k - 1] + sc.z_shear[k]);
@@ -737,28 +676,17 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
                 // the plain mean would put half the solid's traction on a cell holding a
                 // sliver of solid in gas, accelerating and heating that sliver without bound.
                 let (tl, tr) = (sc.s_nt[t * n + k - 1] / pl, sc.s_nt[t * n + k] / pr);
-                let (fl, fr) = (sc.s_nt[t * n + k - 1], sc.s_nt[t * n + k]);
-                let (tau0, accel) = match geo {
-                    None => (0.5 * (tl + tr), (fr - fl) / h),
-                    Some(g) => {
-                        // s_rz is odd in r: linear between the r-weighted centroids, where
-                        // the cell averages sit, and the half-step force is the whole
-                        // (1/r) ∂(r s_rz)/∂r, whose hoop part s_rz/r is the slope at the axis.
-                        let f0 = fl + g.w_s * (fr - fl);
-                        let hoop = if g.axis { (fr - fl) / h } else { f0 / pc.xf[k] };
-                        (tl + g.w_s * (tr - tl), (fr - fl) / h + hoop)
-                    }
-                };
-                let tau = tau0 + 0.5 * dt * g_f * (vr - vl) / h;
+                let tau = 0.5 * (tl + tr) + 0.5 * dt * g_f * (vr - vl) / h;
                 sc.tau[t * nf + k] = pl.min(pr) * tau;
+                let (fl, fr) = (sc.s_nt[t * n + k - 1], sc.s_nt[t * n + k]);
                 sc.v_face[t * nf + k] = if rho_f > 0.0 {
-                    v_mean + 0.5 * dt * accel / rho_f
+                    0.5 * (vl + vr) + 0.5 * dt * (fr - fl) / (rho_f * h)
                 } else {
-                    v_mean
+                    0.5 * (vl + vr)
                 };
             } else {
                 sc.tau[t * nf + k] = 0.0;
-                sc.v_face[t * nf + k] = v_mean;
+                sc.v_face[t * nf + k] = 0.5 * (vl + vr);
             }
         }
         pc.scratch.tau[t * nf] = 0.0;
@@ -797,16 +725,7 @@ fn update_stresses(
         l[e][dir] = (pc.scratch.v_face[t * nf + i + 1] - pc.scratch.v_face[t * nf + i]) / h;
     }
     if pc.radial {
-        // ∂u_z/∂r = 2r ∂u_z/∂(r²): the face difference over Δ(r²) = 2 r_mid Δr times the
-        // cell's mean 2r, at its r-weighted centroid. Exact for u_z = a + b r² (next to the
-        // axis, where the plain difference quotient is the value at r_mid, 3/4 of the axis
-        // cell's mean), so that s_rz sits at the centroid as the tractions assume.
-        let (a, b) = (pc.xf[i], pc.xf[i + 1]);
-        let f = centroid(true, a, b) / (0.5 * (a + b));
-        for t in 0..nt {
-            let e = transverse_axis(dir, t);
-            l[e][dir] *= f;
-        }
+        l[2][2] = hoop;
     }
     let mut comp = [0.0f64; 6];
     let mut work = 0.0;
@@ -826,25 +745,13 @@ fn update_stresses(
         // orientation at hand the two are blended by the solid's volume fraction φ: a sliver
         // follows its own volume change (the cell's rate, mostly the gas's, would work it
         // plastically at yield and heat it without bound), a nearly full cell the cell's.
-        let phi = pc.scratch.phi[i];
-        if pc.radial {
-            // The hoop rate is a second rate along the material's surface when the interface
-            // lies across the r-sweep (the pole of a cavity): it is blended like the normal
-            // one, the material's own volume rate split between the two as the cell's are.
-            // Giving the material the cell's hoop rate and the rest of its own volume change
-            // as its radial rate makes D_rr ≈ −D_θθ where the gas takes the volume change.
-            let own_vol = (pc.vol[k] / v_old).ln() / dt;
-            let (a_n, a_h) = (cell_rate.abs(), hoop.abs());
-            let w_h = if a_n + a_h > 0.0 {
-                a_h / (a_n + a_h)
-            } else {
-                0.5
-            };
-            l[dir][dir] = phi * cell_rate + (1.0 - phi) * own_vol * (1.0 - w_h);
-            l[2][2] = phi * hoop + (1.0 - phi) * own_vol * w_h;
+        let own = if pc.radial {
+            (pc.vol[k] / v_old).ln() / dt - hoop
         } else {
-            l[dir][dir] = phi * cell_rate + (1.0 - phi) * dvm[m] / (v_old * dt);
-        }
+            dvm[m] / (v_old * dt)
+        };
+        let phi = pc.scratch.phi[i];
+        l[dir][dir] = phi * cell_rate + (1.0 - phi) * own;
         let grad = VelocityGradient::new(l);
         let pt = material_point(pc, mat, model, m, i);
         for (q, c) in comp.iter_mut().enumerate().take(nc) {
