@@ -1053,9 +1053,7 @@ pub fn sweep(
             });
         }
         // Ghost cells are some other block's interior (or a mirror): only the interior counts.
-        // Cells of nothing but the fill do not limit the step, as they do not in the CFL
-        // condition (decision note 0008).
-        if i >= NG && i < n - NG && !fill_only(pc, mats, i) {
+        if i >= NG && i < n - NG {
             stats.max_volume_change = stats.max_volume_change.max(((vl - v) / v).abs());
         }
         pc.scratch.vol_l[i] = vl;
