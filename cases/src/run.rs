@@ -93,7 +93,15 @@ struct DriverState {
     plotted_at: f64,
     cell_updates: f64,
     impact: Option<crate::impact::ImpactState>,
+    // The largest step so far, for the collapse test (0 in checkpoints written before it).
+    #[serde(default, with = "f64_bits")]
+    dt_peak: f64,
 }
+
+/// A step below this share of the largest step of the run so far is a collapse: the run stops
+/// with a diagnosis instead of crawling on (a physical run's step varies by far less; a tangled
+/// or runaway cell takes it down by many orders of magnitude).
+pub const DT_COLLAPSE: f64 = 1e-6;
 
 /// An `f64` kept in JSON by its bits: exact, and infinities allowed.
 mod f64_bits {
@@ -108,6 +116,9 @@ mod f64_bits {
 /// Name of the periodic checkpoint a run keeps in its directory (overwritten atomically each
 /// time): after a kill, the run restarts from it losing only the steps since.
 pub const CHECKPOINT_FILE: &str = "checkpoint.ckpt";
+
+/// Name of the checkpoint of the last state of a run that failed (to inspect it).
+pub const FAILED_CHECKPOINT_FILE: &str = "checkpoint_failed.ckpt";
 
 /// Name of the checkpoint of the end state (to continue a finished run to a later time).
 pub const FINAL_CHECKPOINT_FILE: &str = "checkpoint_final.ckpt";
@@ -504,6 +515,7 @@ fn run_dim<const D: usize>(
         mut plotted_at,
         mut next_ckpt,
         mut cell_updates,
+        mut dt_peak,
     );
     if let Some(s) = driver.take() {
         history = s.history;
@@ -513,12 +525,14 @@ fn run_dim<const D: usize>(
         next_ckpt = s.next_checkpoint;
         plot_n = s.plot_n;
         cell_updates = s.cell_updates;
+        dt_peak = s.dt_peak;
     } else {
         write_plot(&lvl, &mut plot_n)?;
         next_plot = plot_dt;
         plotted_at = lvl.time;
         next_ckpt = ckpt_dt;
         cell_updates = 0.0f64;
+        dt_peak = 0.0f64;
         history = String::new();
         history_header(&mut history, &lvl, levels);
         if impact.is_some() {
@@ -545,6 +559,7 @@ fn run_dim<const D: usize>(
                 plotted_at,
                 cell_updates,
                 impact: impact.as_ref().map(|d| d.state()),
+                dt_peak,
             }
         };
     }
@@ -573,19 +588,41 @@ fn run_dim<const D: usize>(
     let progress_bar = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let _run_span = tracing::info_span!("run", name = %deck.run.name).entered();
     while lvl.time < t_end {
-        let dt = match lvl.advance(t_end) {
+        let step = lvl.advance(t_end).map_err(|e| {
+            format!(
+                "the run went non-physical: {e} (block {}, cell {:?})",
+                e.block, e.cell
+            )
+        });
+        let step = step.and_then(|dt| {
+            let collapsed = dt < DT_COLLAPSE * dt_peak && lvl.time < t_end;
+            dt_peak = dt_peak.max(dt);
+            if collapsed {
+                let (block, cell, why) = lvl.time_step_report();
+                Err(format!(
+                    "the time step collapsed to {dt:.3e} s (largest so far {:.3e} s) at cycle {}, \
+                     t = {:e} s; block {block}, cell {cell:?}: {why}",
+                    dt_peak, lvl.cycle, lvl.time
+                ))
+            } else {
+                Ok(dt)
+            }
+        });
+        let dt = match step {
             Ok(dt) => dt,
-            Err(e) => {
-                // Keep what was learned: the history so far and a plot of the last good state.
+            Err(what) => {
+                // Keep what was learned: the history so far, a plot, a plotfile and a
+                // checkpoint of the last state to inspect (or to restart from with other
+                // settings).
                 let _ = write_bytes(&dir.join("history.csv"), history.as_bytes());
                 let _ = fieldplot::write_fields(&lvl, &dir.join("fields_failed.png"));
                 let _ = write_plotfile(&dir.join("plt_failed.vtkhdf"), &lvl, &plot_meta);
-                let cell = &e.cell;
+                let s = driver_state!();
+                let _ = checkpoint(&lvl, &adaptor, s, FAILED_CHECKPOINT_FILE);
                 return Err(CommandError::Failed(format!(
-                    "the run went non-physical: {e}; history and a plot of the last state are in {} \
-                     (block {}, cell {cell:?})",
-                    dir.display(),
-                    e.block
+                    "{what}; the history, fields_failed.png, plt_failed.vtkhdf and \
+                     {FAILED_CHECKPOINT_FILE} are in {}",
+                    dir.display()
                 )));
             }
         };

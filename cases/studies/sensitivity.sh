@@ -22,8 +22,9 @@ run domain --set 'mesh.lo=["0 cm", "-18.288 cm"]' --set 'mesh.hi=["16.256 cm", "
     --set 'mesh.cells=[64, 96]'
 # Gas: 1 mbar instead of 100 µbar at 293.15 K (ten times the density, 1.64e-4 kg/m³).
 run gas10 --set 'regions.0.density=1.64e-4 kg/m^3' --set 'regions.0.temperature=293.15 K'
-# Mixed-cell closures other than the default (compressibility-weighted).
-run equal-strain --set 'hydro.closure=equal_strain'
+# Mixed-cell closures other than the default (compressibility-weighted). Equal strain heats a
+# target sliver without bound and stops on the collapsed time step (its log says where).
+run equal-strain --set 'hydro.closure=equal_strain' || echo "equal-strain: failed, see $out/equal-strain.log"
 run pressure-equilibrium --set 'hydro.closure=pressure_equilibrium'
 python3 - "$out" <<'PY'
 import csv, sys, os
@@ -31,6 +32,8 @@ out = sys.argv[1]
 cols = ["crater_depth_robust[m]", "crater_diameter_robust[m]", "beta_boundary_flux[-]",
         "beta_cth_v90[-]", "beta_plane_crossing[-]"]
 def at100(name):
+    if not os.path.exists(os.path.join(out, name, "summary.json")):
+        return None
     rows = list(csv.DictReader(open(os.path.join(out, name, "history.csv"))))
     for a, b in zip(rows, rows[1:]):
         ta, tb = float(a["time[s]"]), float(b["time[s]"])
@@ -43,6 +46,9 @@ with open(os.path.join(out, "sensitivity.csv"), "w") as f:
     f.write("variant," + ",".join(cols) + "," + ",".join("change_" + c for c in cols) + "\n")
     for name in ["reference", "domain", "gas10", "equal-strain", "pressure-equilibrium"]:
         v = at100(name)
+        if v is None:
+            print(f"{name:22s} did not finish (see its log)")
+            continue
         ch = [(x - r) / r for x, r in zip(v, ref)]
         f.write(name + "," + ",".join(f"{x:.6e}" for x in v) + "," + ",".join(f"{c:+.4f}" for c in ch) + "\n")
         print(f"{name:22s} " + " ".join(f"{x:.4g}" for x in v) + "   changes " + " ".join(f"{100*c:+.2f}%" for c in ch))

@@ -139,3 +139,39 @@ fn case1a_prime_at_5_cppr_begins_to_stop() {
         last.beta_boundary_flux
     );
 }
+
+/// A run whose time step collapses stops with a diagnosis and leaves its state to inspect: the
+/// equal-strain closure (each material takes the cell's strain) heats a target sliver of 1e-4
+/// of a cell in the gas without bound in Case 1a at 5 cppr (measured: 3.6e13 J/kg, the step
+/// down from 3.4e-8 s to 2.8e-14 s by 2.4 µs). The message names the block, the cell, the
+/// materials and their states; the failed checkpoint reads back.
+#[test]
+fn a_collapsing_time_step_stops_the_run_with_a_diagnosis() {
+    let c = runnable_case("case1a").unwrap();
+    let d = case_deck(
+        c,
+        Some(5),
+        &[
+            "run.end_time=4 us".to_string(),
+            "hydro.closure=equal_strain".to_string(),
+        ],
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let e = didymos::run::run_deck(&d, Some(dir.path())).expect_err("the step collapses");
+    let msg = e.to_string();
+    println!("{msg}");
+    for part in [
+        "time step collapsed",
+        "block ",
+        "cell [",
+        "`target`: fraction",
+        "energy",
+    ] {
+        assert!(msg.contains(part), "{part}: {msg}");
+    }
+    let ck = dir.path().join(didymos::run::FAILED_CHECKPOINT_FILE);
+    let info = didymos_io::checkpoint::read_info(&ck).unwrap_or_else(|e| panic!("{e}"));
+    assert!(info.time > 1e-6 && info.time < 4e-6, "{}", info.time);
+    assert!(dir.path().join("plt_failed.vtkhdf").exists());
+}

@@ -1340,6 +1340,65 @@ impl<const D: usize> Level<D> {
         (dt, why)
     }
 
+    /// Where the time step is set, for a diagnosis when it collapses: the cell of the largest
+    /// CFL rate (|u| + c)/Δx over the level (block, global cell, rate, and each material's
+    /// volume fraction, density, specific internal energy and pressure), and the last cycle's
+    /// largest relative Lagrangian volume change. Scans every cell: for failures, not steps.
+    pub fn time_step_report(&self) -> (usize, Vec<i64>, String) {
+        let nm = self.nmat();
+        let mut best = (0.0f64, 0usize, Vec::new(), String::new());
+        for (bi, b) in self.blocks.iter().enumerate() {
+            let n = b.ncell();
+            let dx = self.geom.cell_size(b.level);
+            for c in b.interior.cells() {
+                let i = b.index(c);
+                let mass: f64 = (0..nm).map(|m| b.mass[m * n + i]).sum();
+                let vol: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
+                if mass <= 0.0 || vol <= 0.0 {
+                    continue;
+                }
+                let (mut mc2, mut mlim) = (0.0, 0.0);
+                for (m, mat) in self.materials.iter().enumerate().take(nm) {
+                    let k = m * n + i;
+                    if !mat.background && b.mass[k] > 0.0 && b.vol[k] > 0.0 {
+                        let pt = mat.eos.evaluate(b.mass[k] / b.vol[k], b.ie[k] / b.mass[k]);
+                        mc2 += b.mass[k] * pt.c2.max(0.0);
+                        mlim += b.mass[k];
+                    }
+                }
+                let cs = if mlim > 0.0 { (mc2 / mlim).sqrt() } else { 0.0 };
+                for d in 0..D {
+                    let u = b.mom[d * n + i] / mass;
+                    let rate = (u.abs() + cs) / dx[d];
+                    if rate > best.0 {
+                        let mut text = format!(
+                            "(|u| + c)/dx = {rate:.3e} 1/s along axis {d} (u = {u:.4e} m/s, c = {cs:.4e} m/s, dx = {:.4e} m, level {})",
+                            dx[d], b.level
+                        );
+                        for (m, mat) in self.materials.iter().enumerate().take(nm) {
+                            let k = m * n + i;
+                            if b.vol[k] > 0.0 && b.mass[k] > 0.0 {
+                                let (rho, e) = (b.mass[k] / b.vol[k], b.ie[k] / b.mass[k]);
+                                let p = mat.eos.evaluate(rho, e).p;
+                                text.push_str(&format!(
+                                    "; `{}`: fraction {:.3e}, density {rho:.4e} kg/m^3, energy {e:.4e} J/kg, pressure {p:.4e} Pa",
+                                    mat.name,
+                                    b.vol[k] / vol
+                                ));
+                            }
+                        }
+                        best = (rate, bi, c.0.to_vec(), text);
+                    }
+                }
+            }
+        }
+        let text = format!(
+            "{}; last cycle's largest relative volume change {:.3e}",
+            best.3, self.last_volume_change
+        );
+        (best.1, best.2, text)
+    }
+
     /// Takes one cycle with the step chosen by [`Level::next_dt`] toward `t_end` (s), counting
     /// which limit set it; returns the step taken.
     pub fn advance(&mut self, t_end: f64) -> Result<f64, StepError> {
