@@ -681,10 +681,13 @@ fn plot(
             })
             .collect()
     };
+    // Published points up to the runs' end only, so that a short study keeps its time axis.
+    let end = histories.iter().map(|h| h.end).fold(0.0f64, f64::max);
     let published = |q: fn(&Published) -> Option<f64>, scale: f64| Series {
         label: "Stickle et al. 2020 (Case 1a)".into(),
         points: TABLE6
             .iter()
+            .filter(|r| r.time <= end * (1.0 + 1e-9))
             .filter_map(|r| q(r).map(|v| (r.time * 1e6, v * scale)))
             .collect(),
         markers: true,
