@@ -203,15 +203,25 @@ fn hugoniot_bad_velocity_unit() {
 fn unavailable_commands_say_so() {
     let dir = tempfile::tempdir().unwrap();
     // Cases whose models are not in this build: exit 3, saying so and naming the runnable ones.
-    for args in [vec!["run", "case2"], vec!["converge", "case3", "--cppr", "5"]] {
+    for args in [
+        vec!["run", "case2"],
+        vec!["converge", "case3", "--cppr", "5"],
+    ] {
         let o = didymos(&args, dir.path());
         assert_eq!(o.status.code(), Some(3), "{args:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains("case1a, case1b, case1a-prime"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("case1a, case1b, case1a-prime"),
+            "{}",
+            stderr(&o)
+        );
     }
     // Bad input: a resolution the base mesh cannot give, a directory without a run, a time
     // that is not one. Exit 2, nothing run.
     for (args, part) in [
-        (vec!["run", "case1a", "--cppr", "7"], "expected one of 5, 10, 20, 40, 80"),
+        (
+            vec!["run", "case1a", "--cppr", "7"],
+            "expected one of 5, 10, 20, 40, 80",
+        ),
         (vec!["compare", "out/case1a"], "summary.json"),
         (vec!["converge", "case1a", "--at", "5 m"], "--at"),
         (vec!["run", "sod.toml", "--cppr", "5"], "deck"),
