@@ -12,8 +12,6 @@ pub struct CaseInfo {
     pub runnable: bool,
     /// The deck (TOML) of a runnable case, at its default resolution.
     pub deck: Option<&'static str>,
-    /// Stop time of the deck, as written.
-    pub end_time: &'static str,
 }
 
 /// Cells per projectile radius of the benchmark decks' base mesh: `--cppr N` asks for
@@ -26,16 +24,14 @@ pub const CPPR_CHOICES: [u32; 5] = [5, 10, 20, 40, 80];
 /// The `--set` overrides that give a benchmark deck `cppr` cells per projectile radius at the
 /// finest level (shocks followed one level below it), or why `cppr` is not available.
 pub fn cppr_overrides(cppr: u32) -> Result<Vec<String>, String> {
-    let ratio = f64::from(cppr) / BASE_CPPR;
-    let level = ratio.log2().round();
-    if !CPPR_CHOICES.contains(&cppr) || (BASE_CPPR * level.exp2() - f64::from(cppr)).abs() > 1e-9 {
+    if !CPPR_CHOICES.contains(&cppr) {
         return Err(format!(
             "--cppr {cppr}: expected one of {} (the base mesh has {BASE_CPPR} cells per \
              projectile radius and each level halves the cell)",
             CPPR_CHOICES.map(|c| c.to_string()).join(", ")
         ));
     }
-    let level = level as u32;
+    let level = (f64::from(cppr) / BASE_CPPR).log2().round() as u32;
     Ok(vec![
         format!("amr.max_level={level}"),
         format!("amr.shock_level={}", level - 1),
@@ -50,42 +46,36 @@ pub const CASES: &[CaseInfo] = &[
             "Al-6061 sphere (0.635 cm) into Al-6061 half-space, 5 km/s, Mie-Gruneisen, no strength",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1a.toml")),
-        end_time: "400 us",
     },
     CaseInfo {
         name: "case1b",
         summary: "basalt sphere into basalt half-space, 5 km/s, Tillotson, no strength",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1b.toml")),
-        end_time: "400 us",
     },
     CaseInfo {
         name: "case1a-prime",
         summary: "as case1a with von Mises strength, Y = 275 MPa",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1a-prime.toml")),
-        end_time: "100 us",
     },
     CaseInfo {
         name: "case2",
         summary: "basalt into basalt, 5 km/s, pressure-dependent strength and damage",
         runnable: false,
         deck: None,
-        end_time: "",
     },
     CaseInfo {
         name: "case3",
         summary: "basalt into porous basalt (20, 45, 60 %), 5 km/s, strength, damage, porosity",
         runnable: false,
         deck: None,
-        end_time: "",
     },
     CaseInfo {
         name: "case4",
         summary: "basalt into a 30 cm basalt sphere, 5 km/s: finite target size",
         runnable: false,
         deck: None,
-        end_time: "",
     },
 ];
 

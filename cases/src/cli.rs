@@ -157,11 +157,17 @@ pub fn dispatch(cli: Cli) -> Result<(), CommandError> {
                 "case", "runnable", "end time"
             );
             for c in catalog::CASES {
+                // The stop time as the embedded deck sets it.
+                let end = c
+                    .deck
+                    .and_then(|t| didymos_io::deck::parse_deck(c.name, t, &[]).ok())
+                    .and_then(|d| d.run.end_time)
+                    .map_or(String::new(), |t| format!("{:.0} us", t * 1e6));
                 println!(
                     "{:<14} {:<10} {:<10} {}",
                     c.name,
                     if c.runnable { "yes" } else { "not yet" },
-                    c.end_time,
+                    end,
                     c.summary
                 );
             }

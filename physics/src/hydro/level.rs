@@ -146,6 +146,43 @@ impl<const D: usize> BlockState<D> {
     }
 }
 
+/// Cell `i` of block `b`: its mass (kg) and the signal speed of the time step (m/s), the
+/// mass-weighted mean over the non-fill materials above `passive` of the cell's volume of c²,
+/// plus (4/3) G/ρ for elastic solids (the longitudinal speed). As in the sweep, slivers below
+/// the passive fraction carry no pressure, so their ill-conditioned sound speeds do not count.
+fn signal_speed<const D: usize>(
+    mats: &[MaterialModel],
+    b: &BlockState<D>,
+    i: usize,
+    passive: f64,
+) -> (f64, f64) {
+    let n = b.ncell();
+    let nm = mats.len();
+    let vcell: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
+    let (mut mass, mut mc2, mut mlim) = (0.0f64, 0.0f64, 0.0f64);
+    for (m, mat) in mats.iter().enumerate() {
+        let k = m * n + i;
+        let (vm, mm) = (b.vol[k], b.mass[k]);
+        mass += mm;
+        if !mat.background && mm > 0.0 && vm > passive * vcell {
+            let (rho, e) = (mm / vm, b.ie[k] / mm);
+            let pt = mat.eos.evaluate(rho, e);
+            let mut c2 = pt.c2.max(0.0);
+            if let Some(model) = &mat.strength {
+                let point = MaterialPoint::new(rho, pt.p, 0.0, e, rho * c2);
+                let g = model.shear_modulus(&point, &[]);
+                if g > 0.0 {
+                    c2 += 4.0 / 3.0 * g / rho;
+                }
+            }
+            mc2 += mm * c2;
+            mlim += mm;
+        }
+    }
+    let c_s = if mlim > 0.0 { (mc2 / mlim).sqrt() } else { 0.0 };
+    (mass, c_s)
+}
+
 /// Names the cell where a step failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("cycle {cycle}, t = {time:e} s, block {block}, cell {cell:?}: {detail}")]
@@ -1258,7 +1295,6 @@ impl<const D: usize> Level<D> {
 
     /// The stable time step for the next cycle and the limit that set it.
     pub fn next_dt(&self, t_end: f64) -> (f64, DtLimit) {
-        let nm = self.nmat();
         let geom = &self.geom;
         let mats = &self.materials;
         let passive = self.config.sweep.passive_fraction;
@@ -1271,36 +1307,10 @@ impl<const D: usize> Level<D> {
                 let mut rate = 0.0f64; // max (|u| + c)/Δx over cells and directions
                 for c in b.interior.cells() {
                     let i = b.index(c);
-                    let mut mass = 0.0;
-                    let mut mc2 = 0.0;
-                    let mut mlim = 0.0;
-                    let vcell: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
-                    for (m, mat) in mats.iter().enumerate().take(nm) {
-                        let k = m * n + i;
-                        let (vm, mm) = (b.vol[k], b.mass[k]);
-                        mass += mm;
-                        // As in the sweep: slivers below the passive fraction carry no
-                        // pressure, so their (ill-conditioned) sound speed does not count.
-                        if !mat.background && mm > 0.0 && vm > passive * vcell {
-                            let (rho, e) = (mm / vm, b.ie[k] / mm);
-                            let pt = mat.eos.evaluate(rho, e);
-                            let mut c2 = pt.c2.max(0.0);
-                            // Elastic solids: the longitudinal speed, c² + (4/3) G/ρ.
-                            if let Some(model) = &mat.strength {
-                                let point = MaterialPoint::new(rho, pt.p, 0.0, e, rho * c2);
-                                let g = model.shear_modulus(&point, &[]);
-                                if g > 0.0 {
-                                    c2 += 4.0 / 3.0 * g / rho;
-                                }
-                            }
-                            mc2 += mm * c2;
-                            mlim += mm;
-                        }
-                    }
+                    let (mass, c_s) = signal_speed(mats, b, i, passive);
                     if mass <= 0.0 {
                         continue;
                     }
-                    let c_s = if mlim > 0.0 { (mc2 / mlim).sqrt() } else { 0.0 };
                     for d in 0..D {
                         let u = (b.mom[d * n + i] / mass).abs();
                         rate = rate.max((u + c_s) / dx[d]);
@@ -1346,27 +1356,18 @@ impl<const D: usize> Level<D> {
     /// largest relative Lagrangian volume change. Scans every cell: for failures, not steps.
     pub fn time_step_report(&self) -> (usize, Vec<i64>, String) {
         let nm = self.nmat();
+        let passive = self.config.sweep.passive_fraction;
         let mut best = (0.0f64, 0usize, Vec::new(), String::new());
         for (bi, b) in self.blocks.iter().enumerate() {
             let n = b.ncell();
             let dx = self.geom.cell_size(b.level);
             for c in b.interior.cells() {
                 let i = b.index(c);
-                let mass: f64 = (0..nm).map(|m| b.mass[m * n + i]).sum();
                 let vol: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
+                let (mass, cs) = signal_speed(&self.materials, b, i, passive);
                 if mass <= 0.0 || vol <= 0.0 {
                     continue;
                 }
-                let (mut mc2, mut mlim) = (0.0, 0.0);
-                for (m, mat) in self.materials.iter().enumerate().take(nm) {
-                    let k = m * n + i;
-                    if !mat.background && b.mass[k] > 0.0 && b.vol[k] > 0.0 {
-                        let pt = mat.eos.evaluate(b.mass[k] / b.vol[k], b.ie[k] / b.mass[k]);
-                        mc2 += b.mass[k] * pt.c2.max(0.0);
-                        mlim += b.mass[k];
-                    }
-                }
-                let cs = if mlim > 0.0 { (mc2 / mlim).sqrt() } else { 0.0 };
                 for d in 0..D {
                     let u = b.mom[d * n + i] / mass;
                     let rate = (u.abs() + cs) / dx[d];
