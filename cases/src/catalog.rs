@@ -21,8 +21,35 @@ pub const BASE_CPPR: f64 = 1.25;
 /// Resolutions `--cppr` accepts: BASE_CPPR × 2^L for L = 1 to the deck's level limit.
 pub const CPPR_CHOICES: [u32; 5] = [5, 10, 20, 40, 80];
 
+/// Base cell of the benchmark decks, m (1.25 cells per 0.3175 cm projectile radius).
+pub const BASE_CELL: f64 = 0.254e-2;
+
+/// Cells per block edge in the benchmark decks.
+pub const BLOCK_CELLS: u32 = 8;
+
+/// Axial extent of the benchmark domain with the target surface on a block boundary, m:
+/// 48 base cells of target below it and 16 of gas above. [`cppr_overrides`] moves it down
+/// by [`surface_offset`].
+pub const DOMAIN_Z: [f64; 2] = [-12.192e-2, 4.064e-2];
+
+/// Radial extent of the benchmark domain, m.
+pub const DOMAIN_R: f64 = 10.16e-2;
+
+/// How far below the surface (z = 0) the benchmark domain's block grid is moved at `levels`
+/// levels of refinement, m: half a block of the level below the finest (four of its cells),
+/// so that the flat target surface lies inside one row of that level's blocks, which refine
+/// into a single row of finest blocks. With the surface on a block boundary the interface tags
+/// of both rows refine, and the undisturbed surface alone holds twice the finest cells
+/// (decision note 0017). The offset is a whole number of finest cells (eight), so the finest
+/// mesh still has a face on the surface, as without it.
+pub fn surface_offset(levels: u32) -> f64 {
+    let below_finest = BASE_CELL / f64::from(1u32 << levels.saturating_sub(1));
+    0.5 * f64::from(BLOCK_CELLS) * below_finest
+}
+
 /// The `--set` overrides that give a benchmark deck `cppr` cells per projectile radius at the
-/// finest level (shocks followed one level below it), or why `cppr` is not available.
+/// finest level (shocks followed one level below it, the domain's block grid placed by
+/// [`surface_offset`]), or why `cppr` is not available.
 pub fn cppr_overrides(cppr: u32) -> Result<Vec<String>, String> {
     if !CPPR_CHOICES.contains(&cppr) {
         return Err(format!(
@@ -32,9 +59,14 @@ pub fn cppr_overrides(cppr: u32) -> Result<Vec<String>, String> {
         ));
     }
     let level = (f64::from(cppr) / BASE_CPPR).log2().round() as u32;
+    let s = surface_offset(level);
+    // In µm, which the offsets (multiples of 2^-k of 2.54 mm down to 80 cppr) are exact in.
+    let um = |x: f64| format!("\"{} um\"", (x * 1e6 * 1e4).round() / 1e4);
     Ok(vec![
         format!("amr.max_level={level}"),
         format!("amr.shock_level={}", level - 1),
+        format!("mesh.lo=[\"0 cm\", {}]", um(DOMAIN_Z[0] - s)),
+        format!("mesh.hi=[{}, {}]", um(DOMAIN_R), um(DOMAIN_Z[1] - s)),
     ])
 }
 

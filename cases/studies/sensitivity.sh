@@ -17,8 +17,13 @@ run() {
     "$bin" compare "$out/$name" >"$out/$name.compare.txt"
 }
 run reference
-# Domain: 64 × 96 base cells of 0.254 cm instead of 40 × 64 (r ≤ 16.26 cm, −18.29 ≤ z ≤ 6.10 cm).
-run domain --set 'mesh.lo=["0 cm", "-18.288 cm"]' --set 'mesh.hi=["16.256 cm", "6.096 cm"]' \
+# Domain: 64 × 96 base cells of 0.254 cm instead of 40 × 64 (r ≤ 16.26 cm, 18.29 cm of target
+# and 6.10 cm of gas), its block grid moved down as `--cppr` moves the standard one: by half a
+# block of the level below the finest, 4 × 2.54 mm / 2^(L−1) (decision note 0017).
+shift_cm=$(python3 -c "import math; L=round(math.log2($cppr/1.25)); print(4*0.254/2**(L-1))")
+lo_z=$(python3 -c "print(-18.288 - $shift_cm)")
+hi_z=$(python3 -c "print(6.096 - $shift_cm)")
+run domain --set "mesh.lo=[\"0 cm\", \"$lo_z cm\"]" --set "mesh.hi=[\"16.256 cm\", \"$hi_z cm\"]" \
     --set 'mesh.cells=[64, 96]'
 # Gas: 1 mbar instead of 100 µbar at 293.15 K (ten times the density, 1.64e-4 kg/m³).
 run gas10 --set 'regions.0.density=1.64e-4 kg/m^3' --set 'regions.0.temperature=293.15 K'

@@ -58,8 +58,16 @@ fn cppr_choices() {
         cppr_overrides(20).unwrap(),
         vec![
             "amr.max_level=4".to_string(),
-            "amr.shock_level=3".to_string()
+            "amr.shock_level=3".to_string(),
+            // The surface half a level-3 block (4 × 0.3175 mm) above the block boundary below it.
+            "mesh.lo=[\"0 cm\", \"-123190 um\"]".to_string(),
+            "mesh.hi=[\"101600 um\", \"39370 um\"]".to_string(),
         ]
+    );
+    // 5 cppr: half a level-1 block (4 × 1.27 mm).
+    assert_eq!(
+        cppr_overrides(5).unwrap()[2],
+        "mesh.lo=[\"0 cm\", \"-127000 um\"]"
     );
     assert_eq!(cppr_overrides(5).unwrap()[0], "amr.max_level=2");
     assert_eq!(cppr_overrides(80).unwrap()[0], "amr.max_level=6");
