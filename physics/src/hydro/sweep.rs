@@ -939,9 +939,16 @@ fn is_mixed(pc: &Pencil, i: usize) -> bool {
         > 1
 }
 
-/// Performs one sweep of time step `dt` (s). On return, cells `2..n-2` hold the remapped state
-/// (the interior `NG..n-NG` is what callers keep) and the face fluxes of faces `2..=n-2` are
-/// available through [`Pencil::face_flux`].
+/// Performs one sweep of time step `dt` (s). On return, the interior cells `NG..n-NG` hold the
+/// remapped state and the face fluxes of faces `NG..=n-NG` are available through
+/// [`Pencil::face_flux`]; the ghost cells hold no meaningful state.
+///
+/// Each stage works only on the cells the interior depends on, which with the second-order
+/// stencils of both the predictor and the remap is everything but the outermost ghost layers:
+/// the interior needs the fluxes of faces `NG..=n-NG` (and face `NG-1`, for what its donor has
+/// already given through it), their donors' remap slopes, hence the Lagrangian state of cells
+/// `NG-2..n-NG+2`, hence the face solutions of faces `NG-2..=n-NG+2`, the predictor slopes of
+/// cells `NG-3..n-NG+3` and the primitives of all cells.
 pub fn sweep(
     pc: &mut Pencil,
     mats: &[SweepMaterial],
@@ -979,7 +986,7 @@ pub fn sweep(
         s.dp[i] = van_leer((s.p[i] - s.p[i - 1]) * gl, (s.p[i + 1] - s.p[i]) * gr);
     }
     // Face k lies between cells k-1 and k.
-    for k in 1..n {
+    for k in NG - 2..=n - NG + 2 {
         let (l, r) = (k - 1, k);
         let s = &pc.scratch;
         // `side` +1: the cell's high face; −1: its low face.
@@ -1043,7 +1050,7 @@ pub fn sweep(
     }
     let mut cm = [ClosureMaterial::default(); 16];
     let mut dvm = [0.0f64; 16];
-    for i in 1..n - 1 {
+    for i in NG - 2..n - NG + 2 {
         let v = pc.cell_volume(i);
         let vl = pc.vol_between(pc.scratch.xl[i], pc.scratch.xl[i + 1]);
         if vl.is_nan() || vl <= 0.0 {
@@ -1197,8 +1204,8 @@ pub fn sweep(
         }
     }
 
-    // --- Remap. Slopes of the Lagrangian state for donors 2..n-3 (pure cells only). ---
-    for i in 1..n - 1 {
+    // --- Remap. Slopes of the Lagrangian state for donors NG-1..n-NG+1 (pure cells only). ---
+    for i in NG - 2..n - NG + 2 {
         let mass: f64 = (0..nm).map(|m| pc.mass[m * n + i]).sum();
         pc.scratch.u[i] = if mass > 0.0 { pc.mom_n[i] / mass } else { 0.0 };
         let mut ke = if mass > 0.0 {
@@ -1237,7 +1244,7 @@ pub fn sweep(
     let xl = std::mem::take(&mut pc.scratch.xl);
     reconstruction_geometry(pc.radial, &xl, &mut pc.scratch, n);
     pc.scratch.xl = xl;
-    for i in 2..n - 2 {
+    for i in NG - 1..n - NG + 1 {
         let s = &mut pc.scratch;
         let (gl, gr) = (s.gl[i], s.gr[i]);
         s.du[i] = van_leer((s.u[i] - s.u[i - 1]) * gl, (s.u[i + 1] - s.u[i]) * gr);
@@ -1281,14 +1288,15 @@ pub fn sweep(
         }
     }
 
-    // Fluxes through faces 2..=n-2. A donor that expanded past both its faces gives a slab to
-    // each neighbour: faces are taken in order, so what its low face took (material volume
-    // and mass) is remembered and is not available to its high face.
+    // Fluxes through faces NG-1..=n-NG. A donor that expanded past both its faces gives a slab
+    // to each neighbour: faces are taken in order, so what its low face took (material volume
+    // and mass) is remembered and is not available to its high face (face NG-1 is computed
+    // for that record of cell NG only).
     let nf = n + 1;
     let mut taken_from = usize::MAX;
     let mut taken_v = [0.0f64; 16];
     let mut taken_m = [0.0f64; 16];
-    for k in 2..=n - 2 {
+    for k in NG - 1..=n - NG {
         let (x0, x1) = (pc.xf[k], pc.scratch.xl[k]);
         let dvol = pc.vol_between(x0.min(x1), x0.max(x1));
         let sign = if x1 >= x0 { 1.0 } else { -1.0 };
@@ -1441,8 +1449,8 @@ pub fn sweep(
         pc.scratch.f_ke[k] = sign * ke;
     }
 
-    // Apply to cells 2..n-3 (both faces known).
-    for i in 2..n - 2 {
+    // Apply to the interior.
+    for i in NG..n - NG {
         let (kl, kr) = (i, i + 1);
         let s = &pc.scratch;
         let mut mass = 0.0;
