@@ -1916,9 +1916,13 @@ impl<const D: usize> Level<D> {
                         0.0
                     };
                 }
-                // A material the correction drains to a round-off negative is emptied (the
-                // mass so dropped is below 1e-12 of the cell's, far under the closure bars).
-                if b.mass[k] < 0.0 && -b.mass[k] <= 1e-12 * mass0 {
+                // A material the correction drains below zero by less than 1e-8 of the cell's
+                // mass is emptied. The split sweeps move material differently on the two
+                // levels, so the fine faces can carry a trace of a material the coarse cell no
+                // longer holds (Case 1a′ at 20 cppr: 2.6e-25 kg of target out of a gas cell of
+                // 3.8e-15 kg that held none). The mass so dropped is far under the closure bars;
+                // its internal energy stays in the cell as heat.
+                if b.mass[k] < 0.0 && -b.mass[k] <= 1e-8 * mass0 {
                     ie_applied -= b.ie[k];
                     b.ie[k] = 0.0;
                     b.mass[k] = 0.0;
@@ -1931,8 +1935,10 @@ impl<const D: usize> Level<D> {
                         block: *bi,
                         cell: cell.0.to_vec(),
                         detail: format!(
-                            "material `{}`: mass {:e} kg after the coarse–fine flux correction",
-                            mats[m].name, b.mass[k]
+                            "material `{}`: mass {:e} kg after the coarse–fine flux correction \
+                             (before it {:e} kg; coarse-face flux {:e} kg, fine-face fluxes \
+                             {:e} kg; cell mass {:e} kg)",
+                            mats[m].name, b.mass[k], m_old, fc.mass[m], sum.mass[m], mass0
                         ),
                     });
                 }
