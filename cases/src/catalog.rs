@@ -12,6 +12,8 @@ pub struct CaseInfo {
     pub runnable: bool,
     /// The deck (TOML) of a runnable case, at its default resolution.
     pub deck: Option<&'static str>,
+    /// Whether `--cppr` places the block grid off the target surface ([`surface_offset`]).
+    pub offset_grid: bool,
 }
 
 /// Cells per projectile radius of the benchmark decks' base mesh: `--cppr N` asks for
@@ -48,9 +50,10 @@ pub fn surface_offset(levels: u32) -> f64 {
 }
 
 /// The `--set` overrides that give a benchmark deck `cppr` cells per projectile radius at the
-/// finest level (shocks followed one level below it, the domain's block grid placed by
-/// [`surface_offset`]), or why `cppr` is not available.
-pub fn cppr_overrides(cppr: u32) -> Result<Vec<String>, String> {
+/// finest level (shocks followed one level below it; with `offset_grid` the domain's block grid
+/// placed by [`surface_offset`], without it the surface on a block boundary), or why `cppr` is
+/// not available.
+pub fn cppr_overrides(cppr: u32, offset_grid: bool) -> Result<Vec<String>, String> {
     if !CPPR_CHOICES.contains(&cppr) {
         return Err(format!(
             "--cppr {cppr}: expected one of {} (the base mesh has {BASE_CPPR} cells per \
@@ -59,7 +62,11 @@ pub fn cppr_overrides(cppr: u32) -> Result<Vec<String>, String> {
         ));
     }
     let level = (f64::from(cppr) / BASE_CPPR).log2().round() as u32;
-    let s = surface_offset(level);
+    let s = if offset_grid {
+        surface_offset(level)
+    } else {
+        0.0
+    };
     // In µm, which the offsets (multiples of 2^-k of 2.54 mm down to 80 cppr) are exact in.
     let um = |x: f64| format!("\"{} um\"", (x * 1e6 * 1e4).round() / 1e4);
     Ok(vec![
@@ -78,36 +85,45 @@ pub const CASES: &[CaseInfo] = &[
             "Al-6061 sphere (0.635 cm) into Al-6061 half-space, 5 km/s, Mie-Gruneisen, no strength",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1a.toml")),
+        offset_grid: true,
     },
     CaseInfo {
         name: "case1b",
         summary: "basalt sphere into basalt half-space, 5 km/s, Tillotson, no strength",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1b.toml")),
+        offset_grid: true,
     },
     CaseInfo {
         name: "case1a-prime",
         summary: "as case1a with von Mises strength, Y = 275 MPa",
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1a-prime.toml")),
+        // With strength the thinner finest strip along the free surface (coarse–fine faces
+        // eight finest cells below it) tangled a far-field surface cell at 63.5 µs at 10 cppr;
+        // with the surface on a block boundary the run passes 70 µs (decision note 0017).
+        offset_grid: false,
     },
     CaseInfo {
         name: "case2",
         summary: "basalt into basalt, 5 km/s, pressure-dependent strength and damage",
         runnable: false,
         deck: None,
+        offset_grid: false,
     },
     CaseInfo {
         name: "case3",
         summary: "basalt into porous basalt (20, 45, 60 %), 5 km/s, strength, damage, porosity",
         runnable: false,
         deck: None,
+        offset_grid: false,
     },
     CaseInfo {
         name: "case4",
         summary: "basalt into a 30 cm basalt sphere, 5 km/s: finite target size",
         runnable: false,
         deck: None,
+        offset_grid: false,
     },
 ];
 

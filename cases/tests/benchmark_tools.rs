@@ -55,7 +55,7 @@ fn richardson_recovers_a_known_order_and_limit() {
 #[test]
 fn cppr_choices() {
     assert_eq!(
-        cppr_overrides(20).unwrap(),
+        cppr_overrides(20, true).unwrap(),
         vec![
             "amr.max_level=4".to_string(),
             "amr.shock_level=3".to_string(),
@@ -66,13 +66,18 @@ fn cppr_choices() {
     );
     // 5 cppr: half a level-1 block (4 × 1.27 mm).
     assert_eq!(
-        cppr_overrides(5).unwrap()[2],
+        cppr_overrides(5, true).unwrap()[2],
         "mesh.lo=[\"0 cm\", \"-127000 um\"]"
     );
-    assert_eq!(cppr_overrides(5).unwrap()[0], "amr.max_level=2");
-    assert_eq!(cppr_overrides(80).unwrap()[0], "amr.max_level=6");
+    assert_eq!(cppr_overrides(5, true).unwrap()[0], "amr.max_level=2");
+    // Without the offset (the strength case) the surface stays on a block boundary.
+    assert_eq!(
+        cppr_overrides(5, false).unwrap()[2],
+        "mesh.lo=[\"0 cm\", \"-121920 um\"]"
+    );
+    assert_eq!(cppr_overrides(80, true).unwrap()[0], "amr.max_level=6");
     for bad in [0, 1, 3, 7, 15, 30, 160] {
-        let e = cppr_overrides(bad).unwrap_err();
+        let e = cppr_overrides(bad, true).unwrap_err();
         assert!(e.contains("expected one of 5, 10, 20, 40, 80"), "{e}");
     }
     assert!(find("case1a").unwrap().runnable && !find("case2").unwrap().runnable);
