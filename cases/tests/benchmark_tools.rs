@@ -4,7 +4,10 @@
 //! choices of `--cppr`, and `didymos compare` on a constructed run directory.
 
 use didymos::benchmark::{compare, published_band, richardson, tables, History, Measures, TABLE6};
-use didymos::catalog::{cppr_overrides, find};
+use didymos::catalog::{
+    cppr_overrides, find, surface_offset, BASE_CELL, BASE_CPPR, BLOCK_CELLS, CASES, DOMAIN_R,
+    DOMAIN_Z,
+};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
@@ -81,6 +84,49 @@ fn cppr_choices() {
         assert!(e.contains("expected one of 5, 10, 20, 40, 80"), "{e}");
     }
     assert!(find("case1a").unwrap().runnable && !find("case2").unwrap().runnable);
+}
+
+/// The catalog's domain constants, which `--cppr` writes into the decks, are those of the
+/// embedded decks as written (at their own max_level, 20 cppr): 40 × 64 base cells of 2.54 mm
+/// (1.25 per 3.175 mm projectile radius), blocks of 8, r ≤ 10.16 cm, the axial extent moved
+/// down by the surface offset of the deck's level where the case uses it. Exact to 1e-12 m.
+#[test]
+fn catalog_domain_matches_the_decks() {
+    for c in CASES.iter().filter(|c| c.runnable) {
+        let d = didymos_io::deck::parse_deck(c.name, c.deck.unwrap(), &[]).unwrap();
+        let mesh = d.mesh.as_ref().unwrap();
+        let level = d.amr.max_level;
+        assert!(
+            close(BASE_CPPR * f64::from(1u32 << level), 20.0, 1e-12),
+            "{}",
+            c.name
+        );
+        let s = if c.offset_grid {
+            surface_offset(level)
+        } else {
+            0.0
+        };
+        assert!(close(mesh.lo[0], 0.0, 1e-12) && close(mesh.hi[0], DOMAIN_R, 1e-12));
+        assert!(
+            close(mesh.lo[1], DOMAIN_Z[0] - s, 1e-12),
+            "{}: {:?}",
+            c.name,
+            mesh.lo
+        );
+        assert!(
+            close(mesh.hi[1], DOMAIN_Z[1] - s, 1e-12),
+            "{}: {:?}",
+            c.name,
+            mesh.hi
+        );
+        for a in 0..2 {
+            let cell = (mesh.hi[a] - mesh.lo[a]) / mesh.cells[a] as f64;
+            assert!(close(cell, BASE_CELL, 1e-12), "{}: cell {cell}", c.name);
+            assert_eq!(mesh.block[a], i64::from(BLOCK_CELLS), "{}", c.name);
+        }
+    }
+    // Half a level-3 block of 0.3175 mm cells at 20 cppr.
+    assert!(close(surface_offset(4), 1.27e-3, 1e-15));
 }
 
 /// A run directory with a summary and a history whose measures are linear in time: compare
