@@ -360,21 +360,23 @@ pub fn compare(dir: &Path) -> Result<String, CommandError> {
                 );
                 let _ = writeln!(
                     s,
-                    "  {:<22} {:<10} {:>10.2} {:>13.2} {:>8.2}   (simple finder; β by CTH's lost mass × v90)",
+                    "  {:<22} {:<10} {:>10.2} {:>13.2} {:>8.2}   β {}; simple finder, β by CTH's lost mass × v90",
                     "didymos, simple, CTH",
                     res,
                     m.depth_simple * 100.0,
                     m.diameter_simple * 100.0,
-                    m.beta_cth_v90
+                    m.beta_cth_v90,
+                    verdict(m.beta_cth_v90, bb)
                 );
                 let _ = writeln!(
                     s,
-                    "  {:<22} {:<10} {:>10} {:>13} {:>8.2}   (β by the plane one radius up, iSALE's)",
+                    "  {:<22} {:<10} {:>10} {:>13} {:>8.2}   β {}; β by the plane one radius up, iSALE's",
                     "didymos, plane",
                     res,
                     "",
                     "",
-                    m.beta_plane_crossing
+                    m.beta_plane_crossing,
+                    verdict(m.beta_plane_crossing, bb)
                 );
             }
         }

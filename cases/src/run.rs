@@ -10,8 +10,8 @@ use didymos_io::deck::{BoundarySide, Deck, Region};
 use didymos_io::plotfile::{plotfile_path, write_plotfile, PlotMeta};
 use didymos_physics::eos::Eos;
 use didymos_physics::hydro::{
-    Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel,
-    RegionShape, RegionSpec, SweepParams, TagField, Totals,
+    Adaptor, AmrConfig, Boundaries, Boundary, HydroConfig, InflowFunction, InflowState, Level,
+    MaterialModel, RegionShape, RegionSpec, SweepParams, TagField, Totals,
 };
 use didymos_physics::state;
 use std::fmt::Write as _;
@@ -280,6 +280,7 @@ fn run_dim<const D: usize>(
             BoundarySide::Reflecting => Boundary::Reflecting,
             BoundarySide::Outflow => Boundary::Outflow,
             BoundarySide::Periodic => Boundary::Periodic,
+            BoundarySide::Absorbing => Boundary::Absorbing,
             BoundarySide::Inflow(f) => {
                 let m = index_of(&f.material)?;
                 let eos = models[m].eos.as_ref();
@@ -333,8 +334,21 @@ fn run_dim<const D: usize>(
     } else {
         0
     };
+    let far_field = if sides
+        .iter()
+        .take(D)
+        .flatten()
+        .any(|s| **s == BoundarySide::Absorbing)
+    {
+        Some(far_field(deck, &models, &index_of)?)
+    } else {
+        None
+    };
     let mut lvl = Level::<D>::new(geom, block, models, boundaries, config, nextra)
         .map_err(|e| CommandError::Input(format!("mesh: {e}")))?;
+    if let Some(f) = far_field {
+        lvl.set_far_field_function(f);
+    }
     // The initial state: zero, distension 1 in every material's slot (dense materials), then
     // the regions in deck order. Redone on each initial refinement so that the geometry is
     // painted at the finest resolution it gets.
@@ -856,6 +870,55 @@ fn history_row<const D: usize>(
         dm,
         de
     );
+}
+
+/// The medium beyond the absorbing sides: at a ghost cell's centre, the last deck region (in
+/// deck order, as they are painted) that contains it, at that region's density, energy and
+/// velocity (a radial velocity field is taken as rest). Point-sampled: a ghost cell straddling
+/// an interface takes the material at its centre.
+fn far_field<const D: usize>(
+    deck: &Deck,
+    models: &[MaterialModel],
+    index_of: &dyn Fn(&str) -> Result<usize, CommandError>,
+) -> Result<InflowFunction<D>, CommandError> {
+    let mut media = Vec::with_capacity(deck.regions.len());
+    for (k, r) in deck.regions.iter().enumerate() {
+        let m = index_of(&r.material)?;
+        let eos = models[m].eos.as_ref();
+        let density = r.density.unwrap_or_else(|| eos.reference_density());
+        let energy = thermal_energy(eos, density, r.energy, r.temperature, r.pressure)
+            .map_err(|e| CommandError::Input(format!("regions[{k}]: {e}")))?;
+        let mut velocity = [0.0; 3];
+        if r.radial_velocity.is_none() {
+            for (v, &x) in velocity.iter_mut().zip(&r.velocity) {
+                *v = x;
+            }
+        }
+        let state = InflowState {
+            material: m,
+            density,
+            energy,
+            velocity,
+        };
+        media.push((r.geometry.clone(), state));
+    }
+    Ok(InflowFunction(Box::new(move |_, _, x: [f64; D], _| {
+        let mut p = [0.0; 3];
+        p[..D].copy_from_slice(&x);
+        media
+            .iter()
+            .rev()
+            .find(|(g, _)| g.as_ref().is_none_or(|g| g.contains(p, D)))
+            .map_or(
+                InflowState {
+                    material: 0,
+                    density: 0.0,
+                    energy: 0.0,
+                    velocity: [0.0; 3],
+                },
+                |(_, st)| st.clone(),
+            )
+    })))
 }
 
 /// Paints one deck region onto the level.

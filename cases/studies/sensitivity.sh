@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sensitivity of the Case 1a crater and β at 100 µs to the choices a careful modeller questions:
-# the domain size (1.6× in r, 1.5× in z), the background-gas density (×10, same temperature)
-# and the mixed-cell closure. Each variant is a `didymos run case1a` with overrides; the figures
+# the domain size (1.6× in r, 1.5× in z), absorbing instead of outflow sides, the
+# background-gas density (×10, same temperature) and the mixed-cell closure. Each variant is a `didymos run case1a` with overrides; the figures
 # are printed by `didymos compare` and collected in sensitivity.csv.
 #
 #   bash cases/studies/sensitivity.sh [CPPR] [OUT]      (defaults: 5, out/sensitivity)
@@ -25,6 +25,10 @@ lo_z=$(python3 -c "print(-18.288 - $shift_cm)")
 hi_z=$(python3 -c "print(6.096 - $shift_cm)")
 run domain --set "mesh.lo=[\"0 cm\", \"$lo_z cm\"]" --set "mesh.hi=[\"16.256 cm\", \"$hi_z cm\"]" \
     --set 'mesh.cells=[64, 96]'
+# Boundaries: the side and the bottom absorbing (the target and gas beyond them at rest resist
+# a flow out, where outflow lets it go) instead of outflow; the top stays outflow
+# (decision note 0018).
+run absorbing --set 'boundaries.x_hi=absorbing' --set 'boundaries.y_lo=absorbing'
 # Gas: 1 mbar instead of 100 µbar at 293.15 K (ten times the density, 1.64e-4 kg/m³).
 run gas10 --set 'regions.0.density=1.64e-4 kg/m^3' --set 'regions.0.temperature=293.15 K'
 # Mixed-cell closures other than the default (compressibility-weighted). Equal strain heats a
@@ -49,7 +53,7 @@ def at100(name):
 ref = at100("reference")
 with open(os.path.join(out, "sensitivity.csv"), "w") as f:
     f.write("variant," + ",".join(cols) + "," + ",".join("change_" + c for c in cols) + "\n")
-    for name in ["reference", "domain", "gas10", "equal-strain", "pressure-equilibrium"]:
+    for name in ["reference", "domain", "absorbing", "gas10", "equal-strain", "pressure-equilibrium"]:
         v = at100(name)
         if v is None:
             print(f"{name:22s} did not finish (see its log)")

@@ -171,6 +171,9 @@ fn compare_reads_a_run_and_places_it_in_the_bands() {
         text.contains("depth inside, diameter OUTSIDE, β inside"),
         "{text}"
     );
+    // Every β definition is placed in the band: CTH's (4) inside, the plane's (3) below it.
+    assert!(text.contains("β inside; simple finder"), "{text}");
+    assert!(text.contains("β OUTSIDE; β by the plane"), "{text}");
     assert!(text.contains("the run ends before 400 µs"), "{text}");
     // The convergence table of three copies at "5, 10, 20 cppr": no order (equal values).
     let (csv, md) = tables(

@@ -305,6 +305,25 @@ geometry = { shape = "box", lo = [0], hi = ["1 cm"] }
 deposit_energy = "2 kJ/m^2"
 "#;
 
+/// `absorbing` is a plain side kind, as a string or a table, and resolves back to its name.
+#[test]
+fn absorbing_sides_parse_and_resolve() {
+    let text = RZ_IMPACT
+        .replace("x_hi = \"outflow\"", "x_hi = \"absorbing\"")
+        .replace(
+            "y_lo = { type = \"outflow\" }",
+            "y_lo = { type = \"absorbing\" }",
+        );
+    let d = parse("case1a.toml", &text, &[]);
+    assert_eq!(d.boundaries.x_hi, BoundarySide::Absorbing);
+    assert_eq!(d.boundaries.y_lo, BoundarySide::Absorbing);
+    assert_eq!(d.boundaries.y_hi, BoundarySide::Outflow);
+    let resolved = d.resolved_toml();
+    assert!(resolved.contains("x_hi = \"absorbing\""), "{resolved}");
+    let again = parse("resolved.toml", &resolved, &[]);
+    assert_eq!(again.boundaries, d.boundaries);
+}
+
 #[test]
 fn planar_and_one_d_decks_take_their_defaults() {
     let d = parse("blast.toml", PLANAR_BLAST, &[]);
@@ -685,6 +704,7 @@ fn boundary_errors() {
         &[
             "unknown value `outlfow`",
             "`outflow`",
+            "`absorbing`",
             "`type = \"inflow\"`",
         ],
     );

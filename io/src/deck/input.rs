@@ -200,6 +200,7 @@ pub(crate) enum SideInput {
     Reflecting,
     Outflow,
     Periodic,
+    Absorbing,
     Inflow(InflowInput),
 }
 
@@ -471,8 +472,8 @@ impl Tagged for Shape {
 }
 
 /// The plain boundary kinds; `inflow` takes a table.
-const SIDE_KINDS: &str = "`reflecting`, `outflow`, `periodic`, or an inflow table with \
-                          `type = \"inflow\"`";
+const SIDE_KINDS: &str = "`reflecting`, `outflow`, `periodic`, `absorbing`, or an inflow \
+                          table with `type = \"inflow\"`";
 
 fn side<'de, D: Deserializer<'de>>(d: D) -> Result<Option<SideInput>, D::Error> {
     d.deserialize_any(SideVisitor).map(Some)
@@ -488,6 +489,7 @@ impl SideVisitor {
             "reflecting" => Ok(SideInput::Reflecting),
             "outflow" => Ok(SideInput::Outflow),
             "periodic" => Ok(SideInput::Periodic),
+            "absorbing" => Ok(SideInput::Absorbing),
             other => Err(E::custom(format!(
                 "unknown variant `{other}`, expected one of {SIDE_KINDS}"
             ))),

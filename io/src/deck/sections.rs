@@ -74,6 +74,10 @@ pub enum BoundarySide {
     Outflow,
     /// Wraps onto the opposite side of the same axis (both sides must be periodic).
     Periodic,
+    /// The medium beyond the side is the initial state there (the deck's regions at the
+    /// ghost cells), which the waves leave into and which resists slow flow by its impedance
+    /// (CTH's sound-speed boundary; a Lysmer–Kuhlemeyer dashpot): a half-space cut off.
+    Absorbing,
     /// A prescribed state flows in.
     Inflow(InflowSpec),
 }
@@ -85,6 +89,7 @@ impl BoundarySide {
             BoundarySide::Reflecting => "reflecting",
             BoundarySide::Outflow => "outflow",
             BoundarySide::Periodic => "periodic",
+            BoundarySide::Absorbing => "absorbing",
             BoundarySide::Inflow(_) => "inflow",
         }
     }
@@ -613,6 +618,7 @@ pub(super) fn boundaries(
             SideInput::Reflecting => BoundarySide::Reflecting,
             SideInput::Outflow => BoundarySide::Outflow,
             SideInput::Periodic => BoundarySide::Periodic,
+            SideInput::Absorbing => BoundarySide::Absorbing,
             SideInput::Inflow(f) => BoundarySide::Inflow(inflow(ctx, &path, f, mesh, materials)?),
         };
     }

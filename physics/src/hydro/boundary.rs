@@ -54,6 +54,15 @@ pub enum Boundary {
     Periodic,
     /// A prescribed state flows in.
     Inflow(InflowState),
+    /// The far field beyond the side is a given medium (the state installed with
+    /// [`Level::set_far_field_function`](super::Level::set_far_field_function), typically the
+    /// initial state there at rest): the boundary faces solve the Riemann problem against it,
+    /// so waves leave (to the extent the medium's impedance matches) and a slow flow out of or
+    /// into the domain meets the medium's resistance, p* − p∞ ≈ ρc u*, instead of the free
+    /// passage of [`Boundary::Outflow`]. Material may flow either way; both are counted in the
+    /// boundary budget. CTH's sound-speed boundary and the viscous boundary of Lysmer &
+    /// Kuhlemeyer (1969, J. Eng. Mech. Div. ASCE 95, 859) do the same for a half-space cut off.
+    Absorbing,
 }
 
 /// Boundary conditions of all sides: `lo[d]`, `hi[d]` for each axis d.
@@ -78,7 +87,8 @@ impl<const D: usize> Boundaries<D> {
 /// What has left the domain through its boundary (negative: came in).
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct BoundaryBudget {
-    /// Mass per material, kg.
+    /// Mass out per material, kg; less what the coarse–fine correction made when it emptied a
+    /// material it had drained below zero (booked as an inflow, so the closure stays exact).
     pub mass: Vec<f64>,
     /// Internal energy advected out per material, J.
     pub internal: Vec<f64>,

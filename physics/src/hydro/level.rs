@@ -320,6 +320,8 @@ pub struct Level<const D: usize> {
     block_shape: IntVect<D>,
     /// Position- and time-dependent state of the inflow sides, if installed.
     inflow_fn: Option<InflowFunction<D>>,
+    /// The medium beyond the absorbing sides.
+    far_field_fn: Option<InflowFunction<D>>,
     /// Copy of the start state of a cycle (symmetric split), kept to avoid reallocating.
     spare: Vec<BlockState<D>>,
 }
@@ -458,6 +460,7 @@ impl<const D: usize> Level<D> {
             owners: HashMap::new(),
             block_shape: shape,
             inflow_fn: None,
+            far_field_fn: None,
             spare: Vec::new(),
         };
         lvl.build_plan()?;
@@ -549,7 +552,7 @@ impl<const D: usize> Level<D> {
                             Boundary::Periodic => {
                                 g.0[d] = l + (g.0[d] - l).rem_euclid(h - l);
                             }
-                            Boundary::Inflow(_) => {
+                            Boundary::Inflow(_) | Boundary::Absorbing => {
                                 inflow = Some(d as u8 * 2 + hi_side);
                                 g.0[d] = g.0[d].clamp(l, h - 1);
                             }
@@ -941,6 +944,13 @@ impl<const D: usize> Level<D> {
         self.inflow_fn = Some(f);
     }
 
+    /// Installs the medium beyond the [`Boundary::Absorbing`] sides: ghost cells beyond such a
+    /// side take the state the function gives at their centre (and the time of the sweep).
+    /// Without one, they hold nothing (a void), which no deck produces.
+    pub fn set_far_field_function(&mut self, f: InflowFunction<D>) {
+        self.far_field_fn = Some(f);
+    }
+
     /// Fills every ghost cell of every block from the plan (inflow ghosts at the current
     /// time; within a cycle, the start of the step, which the Lagrangian step then evolves).
     pub fn fill_ghosts(&mut self) {
@@ -974,6 +984,7 @@ impl<const D: usize> Level<D> {
         let geom = &self.geom;
         let bcs = &self.boundaries;
         let inflow_fn = &self.inflow_fn;
+        let far_field_fn = &self.far_field_fn;
         let lin = &self.lin;
         let mirror_neg = &self.mirror_neg;
         let needs = &self.need;
@@ -1102,18 +1113,18 @@ impl<const D: usize> Level<D> {
                                 }
                                 buf.extend(std::iter::repeat_n(0.0, nm * nx));
                             };
-                            match (inflow_fn, bc) {
-                                (Some(f), _) => {
-                                    push(&(f.0)(
-                                        d,
-                                        side % 2 == 1,
-                                        geom.cell_center(dst.level, c),
-                                        t,
-                                    ));
+                            let at = geom.cell_center(dst.level, c);
+                            match (bc, inflow_fn, far_field_fn) {
+                                (Boundary::Absorbing, _, Some(f)) => {
+                                    push(&(f.0)(d, side % 2 == 1, at, t));
                                 }
-                                (None, Boundary::Inflow(st)) => push(st),
-                                // The plan maps only inflow sides here.
-                                (None, _) => buf.extend(std::iter::repeat_n(0.0, ncomp)),
+                                (Boundary::Inflow(_), Some(f), _) => {
+                                    push(&(f.0)(d, side % 2 == 1, at, t));
+                                }
+                                (Boundary::Inflow(st), None, _) => push(st),
+                                // The plan maps only inflow and absorbing sides here; an
+                                // absorbing side without its far field holds a void.
+                                _ => buf.extend(std::iter::repeat_n(0.0, ncomp)),
                             }
                         }
                     }
@@ -1811,7 +1822,7 @@ impl<const D: usize> Level<D> {
         self.phase_seconds.sweeps += t_sweep.elapsed().as_secs_f64();
         if !coarse_fine.is_empty() {
             let t0 = std::time::Instant::now();
-            self.correct_coarse_fine(d, coarse_fine)?;
+            self.correct_coarse_fine(d, coarse_fine, budget)?;
             self.phase_seconds.flux_correction += t0.elapsed().as_secs_f64();
         }
         Ok(max_dv)
@@ -1829,6 +1840,7 @@ impl<const D: usize> Level<D> {
         &mut self,
         d: usize,
         records: Vec<(usize, IntVect<D>, IntVect<D>, bool, FaceFlux)>,
+        budget: &mut BoundaryBudget,
     ) -> Result<(), StepError> {
         let nm = self.nmat();
         let nx = self.nextra;
@@ -1916,13 +1928,30 @@ impl<const D: usize> Level<D> {
                         0.0
                     };
                 }
-                // A material the correction drains below zero by less than 1e-8 of the cell's
-                // mass is emptied. The split sweeps move material differently on the two
-                // levels, so the fine faces can carry a trace of a material the coarse cell no
-                // longer holds (Case 1a′ at 20 cppr: 2.6e-25 kg of target out of a gas cell of
-                // 3.8e-15 kg that held none). The mass so dropped is far under the closure bars;
-                // its internal energy stays in the cell as heat.
-                if b.mass[k] < 0.0 && -b.mass[k] <= 1e-8 * mass0 {
+                // A material the correction drains below zero is emptied, and the mass this
+                // makes is booked as an inflow in the budget, so the closure stays exact. The
+                // fine faces take what the coarse cell's ghost copy held at the start of the
+                // sweep, which its own faces may have taken too: the coarse and fine remaps do
+                // not see each other (Case 1a′ at 20 cppr: 2.6e-25 kg of target out of a gas
+                // cell of 3.8e-15 kg that held none; Case 1a at 20 cppr on the 2× domain of
+                // decision note 0018:
+                // 3.9e-13 kg of ejecta, 68 % of a gas cell's mass, where the refined region
+                // ends, at 202 µs; at 207 µs 3.0e-15 kg, 6.5 times the mass of a gas cell that
+                // held none after its own update). The internal energy stays in the cell as heat.
+                if b.mass[k] < 0.0 {
+                    let made = -b.mass[k];
+                    if made > 1e-8 * mass0 {
+                        tracing::warn!(
+                            block = *bi,
+                            cell = ?cell.0,
+                            material = %mats[m].name,
+                            made_kg = made,
+                            cell_kg = mass0,
+                            "the coarse–fine correction emptied a material; the mass it made \
+                             is booked as an inflow"
+                        );
+                    }
+                    budget.mass[m] -= made;
                     ie_applied -= b.ie[k];
                     b.ie[k] = 0.0;
                     b.mass[k] = 0.0;
