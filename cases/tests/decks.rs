@@ -120,3 +120,53 @@ fn adaptive_impact_refines_and_conserves() {
         s.cells_per_level
     );
 }
+
+/// An absorbing side takes the deck's regions beyond it as its far field. Ideal gas (γ = 1.4)
+/// at rest everywhere (ρ = p = 1), and a box of it over the whole mesh [0, 1] moving at 0.5
+/// toward x = 1: beyond that side lies the gas at rest, so a shock runs back from it and the gas
+/// leaves at the face state, ρ* u* = 1.2288 · 0.25 per unit time (Toro 2009 ch. 4). Through an
+/// outflow side it would leave at ρ u = 0.5. The face solver's strong-shock slope for a gas
+/// ((γ + 1)/2) puts u* 4.3 % low at this strength, hence the 6 % bar; the outflow value is 63 %
+/// away. The gas at x = 0 moves away from that (outflow) side and takes nothing in.
+#[test]
+fn an_absorbing_side_meets_the_regions_beyond_it() {
+    let text = r#"version = 1
+[run]
+name = "absorbing"
+end_time = 0.3
+[mesh]
+lo = [0.0]
+hi = [1.0]
+cells = [200]
+[boundaries]
+x_hi = "absorbing"
+[[materials]]
+name = "gas"
+[materials.eos]
+type = "ideal_gas"
+gamma = 1.4
+cv = 1.0
+rho0 = 1.0
+[[regions]]
+material = "gas"
+density = 1.0
+pressure = 1.0
+[[regions]]
+material = "gas"
+density = 1.0
+pressure = 1.0
+velocity = [0.5]
+geometry = { shape = "box", lo = [-1.0], hi = [1.0] }
+"#;
+    let d = didymos_io::deck::parse_deck("absorbing.toml", text, &[]).unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let s = didymos::run::run_deck(&d, Some(out.path())).unwrap_or_else(|e| panic!("{e}"));
+    let exact = 1.228794 * 0.25 * 0.3;
+    println!("mass out {:.6} (exact {exact:.6})", s.mass_out[0]);
+    assert!(
+        (s.mass_out[0] - exact).abs() <= 0.06 * exact,
+        "{}",
+        s.mass_out[0]
+    );
+    assert!(s.mass_error < 1e-12 && s.energy_error < 1e-11);
+}
