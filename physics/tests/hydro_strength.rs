@@ -764,3 +764,75 @@ fn strength_bitwise_identical_across_thread_counts() {
     assert!(one.0 == two.0, "r–z: 1 and 2 threads differ");
     assert!(one.1 == two.1, "planar: 1 and 2 threads differ");
 }
+
+/// Velocity (m/s) of the cell of a 1-D level whose interval contains `x` (m), and the density
+/// of material `m` there (kg/m³).
+fn cell_at(lvl: &Level<1>, x: f64, m: usize) -> (f64, f64) {
+    for b in &lvl.blocks {
+        let n = b.ncell();
+        for c in b.interior.cells() {
+            let ctr = lvl.geom.cell_center(0, c)[0];
+            let h = lvl.geom.cell_size(0)[0];
+            if (x - ctr).abs() <= 0.5 * h {
+                let i = b.index(c);
+                let (_, u, _) = lvl.mixture(b, i);
+                let k = m * n + i;
+                return (u[0], b.mass[k] / b.vol[k]);
+            }
+        }
+    }
+    panic!("no cell at {x}");
+}
+
+// A free surface holds the tension of a reflected pulse (tensile strength of a strength-bearing
+// solid in a cell shared with the fill, decision note 0019). Al-6061 with von Mises strength
+// (Y = 275 MPa, ν = 0.33) on [0, 1.0025] cm, its surface in the middle of a cell shared with the
+// 100 µbar background gas; a velocity of 20 m/s on [0.2, 0.4] cm splits into two elastic pulses
+// of 10 m/s and ρ0 c_L · 10 m/s = 0.17 GPa. The right one reflects at the surface: exactly
+// (linear elasticity), the surface moves at twice the pulse's velocity, 20 m/s, while the
+// pulse reflects, and stops when the pulse has gone back as a tension of the same amplitude
+// (below Y and below any tensile limit here, so nothing fails). If the shared cell could not
+// pull, the surface layer would leave at 20 m/s and the solid in it stretch without end. Bars
+// (from the smearing of the pulse's edges over ~10 cells of 52 µm): peak within 5 % of 20 m/s;
+// after the pulse, |u| ≤ 1 m/s and the solid in the surface cell within 0.1 % of ρ0.
+#[test]
+fn a_free_surface_holds_the_tension_of_a_reflected_pulse() {
+    let (n, x1, surface, up) = (384i64, 2e-2, 1.0025e-2, 20.0);
+    let gas = library("background-gas", 4.0 / 3.0, true);
+    let mut lvl = line_bc(
+        vec![al(Some(ShearModulus::PoissonRatio(NU)), Y_AL), gas],
+        0.0,
+        x1,
+        n,
+        Boundaries::all(Boundary::Outflow),
+    );
+    let g_eos = &lvl.materials[1].eos;
+    let (rho_g, e_g) = (g_eos.reference_density(), g_eos.reference_energy());
+    lvl.paint(1, rho_g, e_g, [0.0; 3], &|_, _| 1.0);
+    lvl.paint(0, RHO0, 0.0, [0.0; 3], &|lo, hi| {
+        overlap(lo, hi, 0.0, surface)
+    });
+    lvl.paint(0, RHO0, 0.0, [up, 0.0, 0.0], &|lo, hi| {
+        overlap(lo, hi, 0.2e-2, 0.4e-2)
+    });
+    let c_l = ((k0() + 4.0 * g0() / 3.0) / RHO0).sqrt();
+    // The right pulse's front reaches the surface at (surface − 0.4 cm)/c_L, its tail at
+    // (surface − 0.2 cm)/c_L; sample the surface in between, then well after.
+    let (t_front, t_tail) = ((surface - 0.4e-2) / c_l, (surface - 0.2e-2) / c_l);
+    let mut peak = 0.0f64;
+    let mut t = t_front;
+    while t < t_tail {
+        run_to(&mut lvl, t);
+        peak = peak.max(cell_at(&lvl, surface, 0).0);
+        t += 0.05 * (t_tail - t_front);
+    }
+    run_to(&mut lvl, t_tail + 0.3e-2 / c_l);
+    let (u_after, rho_after) = cell_at(&lvl, surface, 0);
+    println!(
+        "c_L {c_l:.1} m/s; surface peak {peak:.3} m/s, after {u_after:.4} m/s, solid density \
+         {rho_after:.2} kg/m³"
+    );
+    assert!((peak - up).abs() <= 0.05 * up, "peak {peak}");
+    assert!(u_after.abs() <= 1.0, "after {u_after}");
+    assert!((rho_after - RHO0).abs() <= 1e-3 * RHO0, "{rho_after}");
+}

@@ -505,12 +505,23 @@ fn primitives(
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         // A cell that holds a material which cannot take tension (a gas) cannot pull: the
         // materials sharing it are held at that floor too. A solid sliver stretched in a
-        // cell with the fill otherwise reports tensions of 10¹¹ Pa and more.
+        // cell with the fill otherwise reports tensions of 10¹¹ Pa and more. A solid with
+        // strength holds its tensile strength there (the largest among those present): at
+        // a free surface it is bonded to the solid below, and a surface layer that cannot
+        // pull expands without resistance, foams and tangles (decision note 0019). The
+        // faces onto cells of nothing but the fill still cannot pull (their floor is 0).
         let mut floor = f64::NEG_INFINITY;
+        let mut tension = 0.0f64;
         for (m, mat) in mats.iter().enumerate().take(nm) {
             if pc.scratch.active[m * n + i] {
                 floor = floor.max(mat.p_min);
+                if let Some(st) = mat.strength {
+                    tension = tension.max(st.tensile_strength());
+                }
             }
+        }
+        if tension > 0.0 {
+            floor = floor.min(-tension);
         }
         for (m, mat) in mats.iter().enumerate().take(nm) {
             let k = m * n + i;

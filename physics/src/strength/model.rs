@@ -700,6 +700,15 @@ pub trait StrengthModel: Send + Sync + std::fmt::Debug {
         self.strength(point, history).yield_stress
     }
 
+    /// The tension, Pa (≥ 0), the material holds where it shares a cell with a material that
+    /// cannot take tension (the background fill at a free surface): the hydro lets such a cell
+    /// pull on its neighbours that hold the solid down to −tensile_strength, where without
+    /// strength it cannot pull at all. 0 (the default): no tension there. A spall or damage
+    /// model sets its own.
+    fn tensile_strength(&self) -> f64 {
+        0.0
+    }
+
     /// Melt temperature at pressure `pressure` (Pa), K, if the model has a melt criterion.
     fn melt_temperature(&self, pressure: f64) -> Option<f64> {
         let _ = pressure;
@@ -972,6 +981,13 @@ impl VonMises {
 impl StrengthModel for VonMises {
     fn model(&self) -> &'static str {
         "von_mises"
+    }
+
+    /// The yield stress: von Mises bounds the stress difference, not the mean stress, and
+    /// the benchmark prescribes no tensile strength; a solid in uniaxial tension yields at Y
+    /// (decision note 0019).
+    fn tensile_strength(&self) -> f64 {
+        self.yield_stress
     }
 
     fn strength(&self, point: &MaterialPoint, _history: &[f64]) -> Strength {
