@@ -104,12 +104,11 @@ fn case1b_at_5_cppr_grows_its_crater_and_conserves() {
 
 /// Case 1a′: with Y = 275 MPa the crater's growth stops — the depth gained in the second half
 /// of the run is less than a third of that gained in the first (a strengthless crater keeps
-/// growing as t^0.3–0.4, which would gain more than half as much again) — and β stops growing
-/// with it: the boundary-flux β gains less than 6 % from 15 to 40 µs (Case 1a gains over 50 %
-/// in the same time; measured here 1.64 → 1.72, +5.1 %). The fall after the maximum that the
-/// paper describes is not resolved on this deck at 5 cppr (β creeps up with the rebound of the
-/// free surface); the uniform 5 cppr deck of `impact_strength.rs` shows it, and so do the 10
-/// and 20 cppr runs of the results page.
+/// growing as t^0.3–0.4, which would gain more than half as much again) — and β falls after its
+/// maximum, as the paper describes: the boundary-flux β at 40 µs is below 95 % of its 15 µs
+/// value (measured 1.382 → 1.147, −17 %; Case 1a gains over 50 % in the same time). Before the
+/// strength-bearing surface held tension in the cells it shares with the gas (decision note
+/// 0019) it crept up instead (1.64 → 1.72).
 #[test]
 fn case1a_prime_at_5_cppr_begins_to_stop() {
     let (_, h) = run("case1a-prime", "40 us");
@@ -135,8 +134,8 @@ fn case1a_prime_at_5_cppr_begins_to_stop() {
     );
     assert!(b15 > 1.3, "β at 15 µs {b15}");
     assert!(
-        last.beta_boundary_flux < 1.06 * b15,
-        "β grows from {b15} at 15 µs to {} at 40 µs",
+        last.beta_boundary_flux < 0.95 * b15,
+        "β does not fall: {b15} at 15 µs, {} at 40 µs",
         last.beta_boundary_flux
     );
 }

@@ -15,9 +15,9 @@
 //!   which never takes momentum off, does not fall;
 //! - mass and energy close with the boundary budget (the run helper's bars).
 //!
-//! Measured (2 threads, about 30 s): robust depth 1.19 cm at 15 µs, 1.15 at 24 µs, 1.19 at
-//! 60 µs; diameter 2.06 / 2.15 / 2.18 cm; β (boundary flux) peaks at 1.666 at 11.7 µs and is
-//! 1.603 at 60 µs; plane-crossing β 1.499, CTH variant 1.394 at 60 µs.
+//! Measured (2 threads, about 25 s): robust depth 1.181 cm at 15 µs, 1.141 at 24 µs, 1.185 at
+//! 60 µs; diameter 2.109 / 2.188 / 2.149 cm; β (boundary flux) peaks at 1.549 at 7.2 µs and is
+//! 1.204 at 60 µs; plane-crossing β 1.326, CTH variant 1.139 at 60 µs.
 
 use std::path::Path;
 
