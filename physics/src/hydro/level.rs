@@ -1113,15 +1113,19 @@ impl<const D: usize> Level<D> {
                                 }
                                 buf.extend(std::iter::repeat_n(0.0, nm * nx));
                             };
-                            let at = geom.cell_center(dst.level, c);
-                            match (bc, inflow_fn, far_field_fn) {
-                                (Boundary::Absorbing, _, Some(f)) => {
-                                    push(&(f.0)(d, side % 2 == 1, at, t));
-                                }
-                                (Boundary::Inflow(_), Some(f), _) => {
-                                    push(&(f.0)(d, side % 2 == 1, at, t));
-                                }
-                                (Boundary::Inflow(st), None, _) => push(st),
+                            let state_fn = match bc {
+                                Boundary::Absorbing => far_field_fn.as_ref(),
+                                Boundary::Inflow(_) => inflow_fn.as_ref(),
+                                _ => None,
+                            };
+                            match (state_fn, bc) {
+                                (Some(f), _) => push(&(f.0)(
+                                    d,
+                                    side % 2 == 1,
+                                    geom.cell_center(dst.level, c),
+                                    t,
+                                )),
+                                (None, Boundary::Inflow(st)) => push(st),
                                 // The plan maps only inflow and absorbing sides here; an
                                 // absorbing side without its far field holds a void.
                                 _ => buf.extend(std::iter::repeat_n(0.0, ncomp)),
@@ -1584,6 +1588,7 @@ impl<const D: usize> Level<D> {
                     f64::NEG_INFINITY
                 },
                 strength: m.strength.as_deref(),
+                tensile_strength: m.strength.as_ref().map_or(0.0, |s| s.tensile_strength()),
             })
             .collect();
         let stress = self
@@ -1934,10 +1939,8 @@ impl<const D: usize> Level<D> {
                 // sweep, which its own faces may have taken too: the coarse and fine remaps do
                 // not see each other (Case 1a′ at 20 cppr: 2.6e-25 kg of target out of a gas
                 // cell of 3.8e-15 kg that held none; Case 1a at 20 cppr on the 2× domain of
-                // decision note 0018:
-                // 3.9e-13 kg of ejecta, 68 % of a gas cell's mass, where the refined region
-                // ends, at 202 µs; at 207 µs 3.0e-15 kg, 6.5 times the mass of a gas cell that
-                // held none after its own update). The internal energy stays in the cell as heat.
+                // decision note 0018: 3.9e-13 kg of ejecta, 68 % of a gas cell's mass, where the
+                // refined region ends). The internal energy stays in the cell as heat.
                 if b.mass[k] < 0.0 {
                     let made = -b.mass[k];
                     if made > 1e-8 * mass0 {

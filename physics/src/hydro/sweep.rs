@@ -53,6 +53,9 @@ pub struct SweepMaterial<'a> {
     pub e_floor: f64,
     /// Strength model (`None`: a fluid, no deviatoric stress).
     pub strength: Option<&'a dyn StrengthModel>,
+    /// The tension the material holds in a cell it shares with the fill, Pa (≥ 0; the
+    /// model's [`StrengthModel::tensile_strength`], 0 without strength).
+    pub tensile_strength: f64,
 }
 
 /// Tunable numbers of the sweep.
@@ -515,9 +518,7 @@ fn primitives(
         for (m, mat) in mats.iter().enumerate().take(nm) {
             if pc.scratch.active[m * n + i] {
                 floor = floor.max(mat.p_min);
-                if let Some(st) = mat.strength {
-                    tension = tension.max(st.tensile_strength());
-                }
+                tension = tension.max(mat.tensile_strength);
             }
         }
         if tension > 0.0 {
