@@ -124,7 +124,7 @@ pub fn case_deck(case: &CaseInfo, cppr: Option<u32>, set: &[String]) -> Result<D
         CommandError::NotAvailable(format!("benchmark case `{}` has no deck", case.name))
     })?;
     let cppr = cppr.unwrap_or(DEFAULT_CPPR);
-    let mut all = catalog::cppr_overrides(cppr, case.offset_grid).map_err(CommandError::Input)?;
+    let mut all = catalog::cppr_overrides(cppr, case).map_err(CommandError::Input)?;
     all.push(format!("run.name={}-{cppr}cppr", case.name));
     all.extend(set.iter().cloned());
     Ok(parse_deck(&format!("{}.toml", case.name), text, &all)?)

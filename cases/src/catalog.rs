@@ -14,6 +14,18 @@ pub struct CaseInfo {
     pub deck: Option<&'static str>,
     /// Whether `--cppr` places the block grid off the target surface ([`surface_offset`]).
     pub offset_grid: bool,
+    /// The mesh extent `--cppr` writes into the deck (the deck's `mesh.cells` must fit it).
+    pub domain: Domain,
+}
+
+/// The extent of a benchmark deck's mesh, m, before [`surface_offset`] moves it down: r from
+/// the axis to `r`, z over `z` with the target surface at z = 0 on a base-block boundary.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain {
+    /// Radial extent, m.
+    pub r: f64,
+    /// Axial extent (bottom, top), m.
+    pub z: [f64; 2],
 }
 
 /// Cells per projectile radius of the benchmark decks' base mesh: `--cppr N` asks for
@@ -29,13 +41,21 @@ pub const BASE_CELL: f64 = 0.254e-2;
 /// Cells per block edge in the benchmark decks.
 pub const BLOCK_CELLS: u32 = 8;
 
-/// Axial extent of the benchmark domain with the target surface on a block boundary, m:
-/// 48 base cells of target below it and 16 of gas above. [`cppr_overrides`] moves it down
-/// by [`surface_offset`].
-pub const DOMAIN_Z: [f64; 2] = [-12.192e-2, 4.064e-2];
+/// The domain of a crater that stops early (Case 1a′, about 1.2 cm deep and 2.3 cm wide):
+/// 40 base cells in r (10.16 cm), 48 of target below the surface and 16 of gas above.
+pub const SMALL_DOMAIN: Domain = Domain {
+    r: 10.16e-2,
+    z: [-12.192e-2, 4.064e-2],
+};
 
-/// Radial extent of the benchmark domain, m.
-pub const DOMAIN_R: f64 = 10.16e-2;
+/// The domain of the strengthless cases, whose craters still grow at 400 µs (about 5 cm deep
+/// and 4.6 cm in radius): twice [`SMALL_DOMAIN`]'s target in r and depth, 80 base cells in r
+/// (20.32 cm) and 96 of target (24.384 cm), so that the slow flow under and beside the crater
+/// is not drained by the outflow sides (decision note 0020); the same 16 cells of gas.
+pub const HALF_SPACE_DOMAIN: Domain = Domain {
+    r: 20.32e-2,
+    z: [-24.384e-2, 4.064e-2],
+};
 
 /// How far below the surface (z = 0) the benchmark domain's block grid is moved at `levels`
 /// levels of refinement, m: half a block of the level below the finest (four of its cells),
@@ -53,7 +73,7 @@ pub fn surface_offset(levels: u32) -> f64 {
 /// finest level (shocks followed one level below it; with `offset_grid` the domain's block grid
 /// placed by [`surface_offset`], without it the surface on a block boundary), or why `cppr` is
 /// not available.
-pub fn cppr_overrides(cppr: u32, offset_grid: bool) -> Result<Vec<String>, String> {
+pub fn cppr_overrides(cppr: u32, case: &CaseInfo) -> Result<Vec<String>, String> {
     if !CPPR_CHOICES.contains(&cppr) {
         return Err(format!(
             "--cppr {cppr}: expected one of {} (the base mesh has {BASE_CPPR} cells per \
@@ -62,7 +82,7 @@ pub fn cppr_overrides(cppr: u32, offset_grid: bool) -> Result<Vec<String>, Strin
         ));
     }
     let level = (f64::from(cppr) / BASE_CPPR).log2().round() as u32;
-    let s = if offset_grid {
+    let s = if case.offset_grid {
         surface_offset(level)
     } else {
         0.0
@@ -72,8 +92,12 @@ pub fn cppr_overrides(cppr: u32, offset_grid: bool) -> Result<Vec<String>, Strin
     Ok(vec![
         format!("amr.max_level={level}"),
         format!("amr.shock_level={}", level - 1),
-        format!("mesh.lo=[\"0 cm\", {}]", um(DOMAIN_Z[0] - s)),
-        format!("mesh.hi=[{}, {}]", um(DOMAIN_R), um(DOMAIN_Z[1] - s)),
+        format!("mesh.lo=[\"0 cm\", {}]", um(case.domain.z[0] - s)),
+        format!(
+            "mesh.hi=[{}, {}]",
+            um(case.domain.r),
+            um(case.domain.z[1] - s)
+        ),
     ])
 }
 
@@ -86,6 +110,7 @@ pub const CASES: &[CaseInfo] = &[
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1a.toml")),
         offset_grid: true,
+        domain: HALF_SPACE_DOMAIN,
     },
     CaseInfo {
         name: "case1b",
@@ -93,6 +118,7 @@ pub const CASES: &[CaseInfo] = &[
         runnable: true,
         deck: Some(include_str!("../decks/benchmark/case1b.toml")),
         offset_grid: true,
+        domain: HALF_SPACE_DOMAIN,
     },
     CaseInfo {
         name: "case1a-prime",
@@ -103,6 +129,7 @@ pub const CASES: &[CaseInfo] = &[
         // eight finest cells below it) tangled a far-field surface cell at 63.5 µs at 10 cppr;
         // with the surface on a block boundary the run passes 70 µs (decision note 0017).
         offset_grid: false,
+        domain: SMALL_DOMAIN,
     },
     CaseInfo {
         name: "case2",
@@ -110,6 +137,7 @@ pub const CASES: &[CaseInfo] = &[
         runnable: false,
         deck: None,
         offset_grid: false,
+        domain: SMALL_DOMAIN,
     },
     CaseInfo {
         name: "case3",
@@ -117,6 +145,7 @@ pub const CASES: &[CaseInfo] = &[
         runnable: false,
         deck: None,
         offset_grid: false,
+        domain: SMALL_DOMAIN,
     },
     CaseInfo {
         name: "case4",
@@ -124,6 +153,7 @@ pub const CASES: &[CaseInfo] = &[
         runnable: false,
         deck: None,
         offset_grid: false,
+        domain: SMALL_DOMAIN,
     },
 ];
 

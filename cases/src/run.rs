@@ -51,6 +51,9 @@ pub struct RunSummary {
     /// Energy the background fill's temperature floor added less what its speed caps removed,
     /// as a fraction of the initial total energy (decision note 0010).
     pub fill_energy_fraction: f64,
+    /// Wall time per phase, s: ghost filling, the sweeps, the coarse–fine flux correction and
+    /// the regrids (the rest of `wall_seconds` is time steps, tagging, diagnostics and output).
+    pub phase_seconds: PhaseSeconds,
     /// Plotfiles written.
     pub plotfiles: u32,
     /// Wall time spent writing them, s.
@@ -61,6 +64,19 @@ pub struct RunSummary {
     /// The impact diagnostics at the end, with a `[diagnostics]` section.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub impact: Option<ImpactSummary>,
+}
+
+/// Wall time per phase of a run, s.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct PhaseSeconds {
+    /// Ghost filling.
+    pub ghost_fill: f64,
+    /// The directional sweeps.
+    pub sweeps: f64,
+    /// The coarse–fine flux correction.
+    pub flux_correction: f64,
+    /// Regrids.
+    pub regrid: f64,
 }
 
 /// The key impact results of a run (`[diagnostics]`).
@@ -770,6 +786,12 @@ fn run_dim<const D: usize>(
         dt_limit_shares: shares,
         mass_out: lvl.budget.mass.clone(),
         fill_energy_fraction: lvl.budget.fill_energy / t0.energy().abs().max(1e-300),
+        phase_seconds: PhaseSeconds {
+            ghost_fill: lvl.phase_seconds.ghost_fill,
+            sweeps: lvl.phase_seconds.sweeps,
+            flux_correction: lvl.phase_seconds.flux_correction,
+            regrid: lvl.phase_seconds.regrid,
+        },
         plotfiles: plot_n,
         plotfile_seconds: plot_seconds,
         peak_memory_bytes: peak_memory(),

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sensitivity of the Case 1a crater and β at 100 µs to the choices a careful modeller questions:
-# the domain size (1.6× in r, 1.5× in z), absorbing instead of outflow sides, the
+# the domain size (1.5× in r and z), outflow instead of absorbing sides, the
 # background-gas density (×10, same temperature) and the mixed-cell closure. Each variant is a `didymos run case1a` with overrides; the figures
 # are printed by `didymos compare` and collected in sensitivity.csv.
 #
@@ -17,18 +17,18 @@ run() {
     "$bin" compare "$out/$name" >"$out/$name.compare.txt"
 }
 run reference
-# Domain: 64 × 96 base cells of 0.254 cm instead of 40 × 64 (r ≤ 16.26 cm, 18.29 cm of target
-# and 6.10 cm of gas), its block grid moved down as `--cppr` moves the standard one: by half a
-# block of the level below the finest, 4 × 2.54 mm / 2^(L−1) (decision note 0017).
+# Domain: 120 × 168 base cells of 0.254 cm instead of 80 × 112 (r ≤ 30.48 cm, 36.58 cm of
+# target and 6.10 cm of gas), its block grid moved down as `--cppr` moves the standard one: by
+# half a block of the level below the finest, 4 × 2.54 mm / 2^(L−1) (decision note 0017).
 shift_cm=$(python3 -c "import math; L=round(math.log2($cppr/1.25)); print(4*0.254/2**(L-1))")
-lo_z=$(python3 -c "print(-18.288 - $shift_cm)")
+lo_z=$(python3 -c "print(-36.576 - $shift_cm)")
 hi_z=$(python3 -c "print(6.096 - $shift_cm)")
-run domain --set "mesh.lo=[\"0 cm\", \"$lo_z cm\"]" --set "mesh.hi=[\"16.256 cm\", \"$hi_z cm\"]" \
-    --set 'mesh.cells=[64, 96]'
-# Boundaries: the side and the bottom absorbing (the target and gas beyond them at rest resist
-# a flow out, where outflow lets it go) instead of outflow; the top stays outflow
-# (decision note 0018).
-run absorbing --set 'boundaries.x_hi=absorbing' --set 'boundaries.y_lo=absorbing'
+run domain --set "mesh.lo=[\"0 cm\", \"$lo_z cm\"]" --set "mesh.hi=[\"30.48 cm\", \"$hi_z cm\"]" \
+    --set 'mesh.cells=[120, 168]'
+# Boundaries: the side and the bottom outflow (zero gradient: a flow out leaves freely) instead
+# of absorbing (the target beyond at rest resists it); the top is outflow in both (decision
+# notes 0018 and 0020).
+run outflow --set 'boundaries.x_hi=outflow' --set 'boundaries.y_lo=outflow'
 # Gas: 1 mbar instead of 100 µbar at 293.15 K (ten times the density, 1.64e-4 kg/m³).
 run gas10 --set 'regions.0.density=1.64e-4 kg/m^3' --set 'regions.0.temperature=293.15 K'
 # Mixed-cell closures other than the default (compressibility-weighted). Equal strain heats a
@@ -53,7 +53,7 @@ def at100(name):
 ref = at100("reference")
 with open(os.path.join(out, "sensitivity.csv"), "w") as f:
     f.write("variant," + ",".join(cols) + "," + ",".join("change_" + c for c in cols) + "\n")
-    for name in ["reference", "domain", "absorbing", "gas10", "equal-strain", "pressure-equilibrium"]:
+    for name in ["reference", "domain", "outflow", "gas10", "equal-strain", "pressure-equilibrium"]:
         v = at100(name)
         if v is None:
             print(f"{name:22s} did not finish (see its log)")

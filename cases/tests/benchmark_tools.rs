@@ -5,8 +5,8 @@
 
 use didymos::benchmark::{compare, published_band, richardson, tables, History, Measures, TABLE6};
 use didymos::catalog::{
-    cppr_overrides, find, surface_offset, BASE_CELL, BASE_CPPR, BLOCK_CELLS, CASES, DOMAIN_R,
-    DOMAIN_Z,
+    cppr_overrides, find, surface_offset, BASE_CELL, BASE_CPPR, BLOCK_CELLS, CASES,
+    HALF_SPACE_DOMAIN, SMALL_DOMAIN,
 };
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -57,39 +57,45 @@ fn richardson_recovers_a_known_order_and_limit() {
 
 #[test]
 fn cppr_choices() {
+    let (a, prime) = (find("case1a").unwrap(), find("case1a-prime").unwrap());
     assert_eq!(
-        cppr_overrides(20, true).unwrap(),
+        cppr_overrides(20, a).unwrap(),
         vec![
             "amr.max_level=4".to_string(),
             "amr.shock_level=3".to_string(),
             // The surface half a level-3 block (4 × 0.3175 mm) above the block boundary below it.
-            "mesh.lo=[\"0 cm\", \"-123190 um\"]".to_string(),
-            "mesh.hi=[\"101600 um\", \"39370 um\"]".to_string(),
+            "mesh.lo=[\"0 cm\", \"-245110 um\"]".to_string(),
+            "mesh.hi=[\"203200 um\", \"39370 um\"]".to_string(),
         ]
     );
     // 5 cppr: half a level-1 block (4 × 1.27 mm).
     assert_eq!(
-        cppr_overrides(5, true).unwrap()[2],
-        "mesh.lo=[\"0 cm\", \"-127000 um\"]"
+        cppr_overrides(5, a).unwrap()[2],
+        "mesh.lo=[\"0 cm\", \"-248920 um\"]"
     );
-    assert_eq!(cppr_overrides(5, true).unwrap()[0], "amr.max_level=2");
-    // Without the offset (the strength case) the surface stays on a block boundary.
+    assert_eq!(cppr_overrides(5, a).unwrap()[0], "amr.max_level=2");
+    // Without the offset (the strength case) the surface stays on a block boundary, and its
+    // domain is the smaller one.
     assert_eq!(
-        cppr_overrides(5, false).unwrap()[2],
-        "mesh.lo=[\"0 cm\", \"-121920 um\"]"
+        cppr_overrides(5, prime).unwrap()[2..],
+        [
+            "mesh.lo=[\"0 cm\", \"-121920 um\"]".to_string(),
+            "mesh.hi=[\"101600 um\", \"40640 um\"]".to_string(),
+        ]
     );
-    assert_eq!(cppr_overrides(80, true).unwrap()[0], "amr.max_level=6");
+    assert_eq!(cppr_overrides(80, a).unwrap()[0], "amr.max_level=6");
     for bad in [0, 1, 3, 7, 15, 30, 160] {
-        let e = cppr_overrides(bad, true).unwrap_err();
+        let e = cppr_overrides(bad, a).unwrap_err();
         assert!(e.contains("expected one of 5, 10, 20, 40, 80"), "{e}");
     }
     assert!(find("case1a").unwrap().runnable && !find("case2").unwrap().runnable);
 }
 
-/// The catalog's domain constants, which `--cppr` writes into the decks, are those of the
-/// embedded decks as written (at their own max_level, 20 cppr): 40 × 64 base cells of 2.54 mm
-/// (1.25 per 3.175 mm projectile radius), blocks of 8, r ≤ 10.16 cm, the axial extent moved
-/// down by the surface offset of the deck's level where the case uses it. Exact to 1e-12 m.
+/// The catalog's domains, which `--cppr` writes into the decks, are those of the embedded
+/// decks as written (at their own max_level, 20 cppr): base cells of 2.54 mm (1.25 per
+/// 3.175 mm projectile radius), blocks of 8, the axial extent moved down by the surface offset
+/// of the deck's level where the case uses it; the strengthless cases on twice the target of
+/// Case 1a′ in r and depth (80 × 112 cells against 40 × 64). Exact to 1e-12 m.
 #[test]
 fn catalog_domain_matches_the_decks() {
     for c in CASES.iter().filter(|c| c.runnable) {
@@ -106,15 +112,16 @@ fn catalog_domain_matches_the_decks() {
         } else {
             0.0
         };
-        assert!(close(mesh.lo[0], 0.0, 1e-12) && close(mesh.hi[0], DOMAIN_R, 1e-12));
+        let dom = c.domain;
+        assert!(close(mesh.lo[0], 0.0, 1e-12) && close(mesh.hi[0], dom.r, 1e-12));
         assert!(
-            close(mesh.lo[1], DOMAIN_Z[0] - s, 1e-12),
+            close(mesh.lo[1], dom.z[0] - s, 1e-12),
             "{}: {:?}",
             c.name,
             mesh.lo
         );
         assert!(
-            close(mesh.hi[1], DOMAIN_Z[1] - s, 1e-12),
+            close(mesh.hi[1], dom.z[1] - s, 1e-12),
             "{}: {:?}",
             c.name,
             mesh.hi
@@ -124,6 +131,16 @@ fn catalog_domain_matches_the_decks() {
             assert!(close(cell, BASE_CELL, 1e-12), "{}: cell {cell}", c.name);
             assert_eq!(mesh.block[a], i64::from(BLOCK_CELLS), "{}", c.name);
         }
+    }
+    for (name, dom, cells) in [
+        ("case1a", HALF_SPACE_DOMAIN, [80, 112]),
+        ("case1b", HALF_SPACE_DOMAIN, [80, 112]),
+        ("case1a-prime", SMALL_DOMAIN, [40, 64]),
+    ] {
+        let c = find(name).unwrap();
+        assert_eq!(c.domain, dom, "{name}");
+        let d = didymos_io::deck::parse_deck(name, c.deck.unwrap(), &[]).unwrap();
+        assert_eq!(d.mesh.unwrap().cells, cells, "{name}");
     }
     // Half a level-3 block of 0.3175 mm cells at 20 cppr.
     assert!(close(surface_offset(4), 1.27e-3, 1e-15));

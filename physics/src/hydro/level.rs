@@ -18,6 +18,7 @@ use crate::strength::{MaterialPoint, StrengthModel, StressLayout};
 use didymos_amr::{CoordSys, Geometry, IndexBox, IntVect};
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// A material as the solver sees it.
 #[derive(Debug)]
@@ -199,6 +200,46 @@ pub struct StepError {
     pub detail: String,
 }
 
+/// A map keyed by block or face indices, looked up for every ghost cell when the exchange plan
+/// is built and for every coarse–fine face: hashed by a multiply–rotate of the integer keys
+/// (the hash of Firefox and rustc) instead of SipHash, which cost as much as the lookups it
+/// serves. Only looked up, never iterated, so the hash cannot change a result.
+type KeyMap<K, V> = HashMap<K, V, BuildHasherDefault<KeyHasher>>;
+
+/// The hasher of [`KeyMap`].
+#[derive(Clone, Copy, Default)]
+struct KeyHasher(u64);
+
+impl KeyHasher {
+    #[inline]
+    fn add(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.add(u64::from(b));
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.add(u64::from(v));
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.add(v);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.add(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.add(v as u64);
+    }
+}
+
 /// Where a ghost cell's value comes from.
 #[derive(Clone, Copy, Debug)]
 enum Source {
@@ -312,10 +353,11 @@ pub struct Level<const D: usize> {
     mirror_neg: [u64; 8],
     /// Ghost values per block, reused by every fill.
     fill_bufs: Vec<Vec<f64>>,
-    /// Per block and plan entry, the sweep directions that read the ghost (bit d).
-    need: Vec<Vec<u8>>,
+    /// Per block and fill (the sweep along each axis, then the full fill), the plan entries
+    /// it writes, same-level copies merged into runs.
+    fill_items: Vec<Vec<Vec<FillItem>>>,
     /// Block of each (level, block index) key, for the ghost plan and the flux correction.
-    owners: HashMap<(u32, IntVect<D>), usize>,
+    owners: KeyMap<(u32, IntVect<D>), usize>,
     /// Cells per block per axis.
     block_shape: IntVect<D>,
     /// Position- and time-dependent state of the inflow sides, if installed.
@@ -456,8 +498,8 @@ impl<const D: usize> Level<D> {
             no_inflow: Vec::new(),
             mirror_neg: mirror_masks(D, axisym, nextra),
             fill_bufs: Vec::new(),
-            need: Vec::new(),
-            owners: HashMap::new(),
+            fill_items: Vec::new(),
+            owners: KeyMap::default(),
             block_shape: shape,
             inflow_fn: None,
             far_field_fn: None,
@@ -494,7 +536,7 @@ impl<const D: usize> Level<D> {
     /// fine-to-coarse transfers, boundary mappings) and the coarse–fine face flags.
     fn build_plan(&mut self) -> Result<(), String> {
         let bs = self.block_shape;
-        let mut owners = HashMap::with_capacity(self.blocks.len());
+        let mut owners = KeyMap::with_capacity_and_hasher(self.blocks.len(), Default::default());
         for (i, b) in self.blocks.iter().enumerate() {
             let j = IntVect::new(std::array::from_fn(|d| b.interior.lo().0[d] / bs.0[d]));
             if owners.insert((b.level, j), i).is_some() {
@@ -699,7 +741,15 @@ impl<const D: usize> Level<D> {
         self.plan = plan;
         self.lin = lin;
         self.no_inflow = no_inflow_all;
-        self.need = need_all;
+        self.fill_items = need_all
+            .iter()
+            .zip(&self.plan)
+            .map(|(needs, entries)| {
+                fill_masks::<D>()
+                    .map(|mask| fill_items(entries, needs, mask))
+                    .collect()
+            })
+            .collect();
         self.face_kinds = kinds_all;
         Ok(())
     }
@@ -987,8 +1037,11 @@ impl<const D: usize> Level<D> {
         let far_field_fn = &self.far_field_fn;
         let lin = &self.lin;
         let mirror_neg = &self.mirror_neg;
-        let needs = &self.need;
-        // One buffer per block, kept between fills (no allocation per fill).
+        let slot = fill_slot::<D>(mask);
+        let items = &self.fill_items;
+        // One buffer per block, kept between fills (no allocation per fill). Gathered from
+        // the sources first and scattered into the ghosts after, so that no block is read
+        // while it is written.
         let mut values = std::mem::take(&mut self.fill_bufs);
         values.resize_with(self.blocks.len(), Vec::new);
         values
@@ -1002,11 +1055,27 @@ impl<const D: usize> Level<D> {
                     return;
                 }
                 buf.reserve(entries.len() * ncomp);
-                let need = &needs[bi];
-                for (&(local, src), &nd) in entries.iter().zip(need) {
-                    if nd & mask == 0 {
-                        continue;
-                    }
+                for item in &items[bi][slot] {
+                    let (local, src) = match *item {
+                        FillItem::Run { b, src, len, .. } => {
+                            let s = &blocks[b as usize];
+                            let n = s.ncell();
+                            let (i, len) = (src as usize, len as usize);
+                            for d in 0..D {
+                                push_run(buf, &s.mom[d * n + i..][..len]);
+                            }
+                            for m in 0..nm {
+                                push_run(buf, &s.vol[m * n + i..][..len]);
+                                push_run(buf, &s.mass[m * n + i..][..len]);
+                                push_run(buf, &s.ie[m * n + i..][..len]);
+                            }
+                            for q in 0..nm * nx {
+                                push_run(buf, &s.extra[q * n + i..][..len]);
+                            }
+                            continue;
+                        }
+                        FillItem::One(k) => entries[k as usize],
+                    };
                     match src {
                         Source::Cell {
                             b,
@@ -1139,18 +1208,37 @@ impl<const D: usize> Level<D> {
             .zip(self.plan.par_iter())
             .zip(values.par_iter())
             .zip(self.no_inflow.par_iter())
-            .zip(self.need.par_iter())
+            .zip(self.fill_items.par_iter())
             .filter(|((((blk, _), _), _), _)| blk.level == level)
-            .for_each(|((((blk, entries), buf), outs), need)| {
+            .for_each(|((((blk, entries), buf), outs), items)| {
                 let n = blk.ncell();
                 let mut e = 0;
-                for (&(local, _), &nd) in entries.iter().zip(need) {
-                    if nd & mask == 0 {
-                        continue;
-                    }
+                for item in &items[slot] {
+                    let local = match *item {
+                        FillItem::Run { dst, len, .. } => {
+                            let (i, len) = (dst as usize, len as usize);
+                            let mut put = |a: &mut [f64], f: usize| {
+                                copy_run(&mut a[f * n + i..][..len], &buf[e..e + len]);
+                                e += len;
+                            };
+                            for d in 0..D {
+                                put(&mut blk.mom, d);
+                            }
+                            for m in 0..nm {
+                                put(&mut blk.vol, m);
+                                put(&mut blk.mass, m);
+                                put(&mut blk.ie, m);
+                            }
+                            for q in 0..nm * nx {
+                                put(&mut blk.extra, q);
+                            }
+                            continue;
+                        }
+                        FillItem::One(k) => entries[k as usize].0,
+                    };
                     let i = local as usize;
-                    let v = &buf[e * ncomp..(e + 1) * ncomp];
-                    e += 1;
+                    let v = &buf[e..e + ncomp];
+                    e += ncomp;
                     for d in 0..D {
                         blk.mom[d * n + i] = v[d];
                     }
@@ -1621,6 +1709,10 @@ impl<const D: usize> Level<D> {
                     let domain = geom.domain(b.level);
                     let dx = geom.cell_size(b.level);
                     let n_along = b.ghosted.shape().0[d] as usize;
+                    // Storage distance between neighbours along d (x fastest).
+                    let stride = (0..d)
+                        .map(|e| b.ghosted.shape().0[e] as usize)
+                        .product::<usize>();
                     pc.resize(n_along);
                     let ncell = b.ncell();
                     let mut mass_buf = [0.0f64; MAX_MATERIALS];
@@ -1670,11 +1762,10 @@ impl<const D: usize> Level<D> {
                         for k in 0..=n_along {
                             pc.xf[k] = x0 + k as f64 * dx[d];
                         }
-                        // Gather.
-                        let mut c = start;
+                        // Gather. Cell i of the pencil is storage index li0 + i × stride.
+                        let li0 = b.index(start);
                         for i in 0..n_along {
-                            c.0[d] = start.0[d] + i as i64;
-                            let li = b.index(c);
+                            let li = li0 + i * stride;
                             pc.mom_n[i] = b.mom[d * ncell + li];
                             let mut t = 0;
                             for e in 0..D {
@@ -1776,8 +1867,7 @@ impl<const D: usize> Level<D> {
                         }
                         // Scatter the interior.
                         for i in NG..n_along - NG {
-                            c.0[d] = start.0[d] + i as i64;
-                            let li = b.index(c);
+                            let li = li0 + i * stride;
                             b.mom[d * ncell + li] = pc.mom_n[i];
                             let mut t = 0;
                             for e in 0..D {
@@ -1850,7 +1940,7 @@ impl<const D: usize> Level<D> {
         let nm = self.nmat();
         let nx = self.nextra;
         // Fine faces, by (level, face).
-        let mut fine: HashMap<(u32, IntVect<D>), usize> = HashMap::new();
+        let mut fine: KeyMap<(u32, IntVect<D>), usize> = KeyMap::default();
         for (k, (bi, face, _, _, _)) in records.iter().enumerate() {
             fine.insert((self.blocks[*bi].level, *face), k);
         }
@@ -2163,6 +2253,107 @@ fn prolong_linear_cell<const D: usize>(
         }
         done[j] = true;
     }
+}
+
+/// One step of a ghost fill: `len` ghost cells from `dst` on, copied unchanged from the
+/// cells from `src` on of same-level block `b` (the bulk of every fill: whole rows of a
+/// neighbour, moved as slices), or one plan entry by its index.
+#[derive(Clone, Copy, Debug)]
+enum FillItem {
+    Run {
+        b: u32,
+        src: u32,
+        dst: u32,
+        len: u32,
+    },
+    One(u32),
+}
+
+/// Appends a short run (at most a block row with its ghosts) to `buf`: in chunks of four, so
+/// that the copies are inlined moves rather than calls to `memmove`, which for runs this short
+/// cost more than the data.
+#[inline]
+fn push_run(buf: &mut Vec<f64>, a: &[f64]) {
+    let mut chunks = a.chunks_exact(4);
+    for c in &mut chunks {
+        buf.extend_from_slice(&[c[0], c[1], c[2], c[3]]);
+    }
+    for &v in chunks.remainder() {
+        buf.push(v);
+    }
+}
+
+/// Copies a short run, in chunks of four as [`push_run`].
+#[inline]
+fn copy_run(dst: &mut [f64], src: &[f64]) {
+    let mut d = dst.chunks_exact_mut(4);
+    let mut s = src.chunks_exact(4);
+    for (a, b) in (&mut d).zip(&mut s) {
+        a[0] = b[0];
+        a[1] = b[1];
+        a[2] = b[2];
+        a[3] = b[3];
+    }
+    for (a, &b) in d.into_remainder().iter_mut().zip(s.remainder()) {
+        *a = b;
+    }
+}
+
+/// The fills, in the order of [`Level::fill_items`]: the sweep along each axis, then the full.
+fn fill_masks<const D: usize>() -> impl Iterator<Item = u8> {
+    (0..D).map(|d| 1u8 << d).chain([u8::MAX])
+}
+
+/// Where fill `mask` (one of [`fill_masks`]) is kept.
+fn fill_slot<const D: usize>(mask: u8) -> usize {
+    if mask == u8::MAX {
+        D
+    } else {
+        debug_assert!(mask.is_power_of_two() && (mask.trailing_zeros() as usize) < D);
+        mask.trailing_zeros() as usize
+    }
+}
+
+/// The plan entries a fill with `mask` writes, in plan order, consecutive unchanged copies
+/// (same-level, no mirror, volume ratio 1) from consecutive cells of one block merged.
+fn fill_items(entries: &[(u32, Source)], needs: &[u8], mask: u8) -> Vec<FillItem> {
+    let mut items: Vec<FillItem> = Vec::new();
+    for (k, (&(local, src), &nd)) in entries.iter().zip(needs).enumerate() {
+        if nd & mask == 0 {
+            continue;
+        }
+        if let Source::Cell {
+            b,
+            idx,
+            flip: 0,
+            ratio,
+        } = src
+        {
+            if ratio == 1.0 {
+                if let Some(FillItem::Run {
+                    b: rb,
+                    src: rs,
+                    dst: rd,
+                    len,
+                }) = items.last_mut()
+                {
+                    if *rb == b && *rs + *len == idx && *rd + *len == local {
+                        *len += 1;
+                        continue;
+                    }
+                }
+                items.push(FillItem::Run {
+                    b,
+                    src: idx,
+                    dst: local,
+                    len: 1,
+                });
+                continue;
+            }
+        }
+        items.push(FillItem::One(k as u32));
+    }
+    items
 }
 
 /// Pushes cell `i` of `s` as a ghost value: its extensive quantities times `ratio`, the
