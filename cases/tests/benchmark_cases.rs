@@ -142,8 +142,9 @@ fn case1a_prime_at_5_cppr_begins_to_stop() {
 
 /// A run whose time step collapses stops with a diagnosis and leaves its state to inspect: the
 /// equal-strain closure (each material takes the cell's strain) heats a target sliver of 1e-4
-/// of a cell in the gas without bound in Case 1a at 5 cppr (measured: 3.6e13 J/kg, the step
-/// down from 3.4e-8 s to 2.8e-14 s by 2.4 µs). The message names the block, the cell, the
+/// of a cell in the gas without bound in Case 1a at 5 cppr (measured on the current deck:
+/// 5.9e13 J/kg, the step down from 5.5e-8 s to 3.7e-14 s by 1.93 µs; 3.6e13 J/kg by 2.4 µs on
+/// the previous one). The message names the block, the cell, the
 /// materials and their states; the failed checkpoint reads back.
 #[test]
 fn a_collapsing_time_step_stops_the_run_with_a_diagnosis() {
