@@ -338,6 +338,7 @@ fn run_dim<const D: usize>(
             closure: h.closure,
             passive_fraction: h.passive_fraction,
             fill_speed_cap: h.fill_speed_cap.unwrap_or(f64::INFINITY),
+            mixed_cell_yield: h.mixed_cell_yield,
         },
         ..HydroConfig::default()
     };
@@ -735,6 +736,12 @@ fn run_dim<const D: usize>(
                 el,
                 eta
             );
+            // Where the step is set, for a run that crawls: one scan of the level per log
+            // line (every 5 s), only when asked for with `--log debug`.
+            if tracing::enabled!(tracing::Level::DEBUG) {
+                let (block, cell, why) = lvl.time_step_report();
+                tracing::debug!("time step set in block {block}, cell {cell:?}: {why}");
+            }
         }
     }
     if progress_bar {

@@ -45,6 +45,7 @@ fn material(
             shear_modulus: None,
             yield_convention: YieldConvention::Equivalent,
             melt: None,
+            tensile_strength: None,
         });
         Some(spec.build()?)
     } else {

@@ -348,6 +348,25 @@ fn unphysical_values() {
         );
     }
 
+    // A negative tensile strength: line 9, column 20; a length where a pressure belongs is a
+    // unit error at the same place.
+    let deck = strength_deck(
+        "yield_stress = \"275 MPa\"\npoisson_ratio = 0.33\ntensile_strength = \"-5 MPa\"\n",
+    );
+    check(
+        &error(&deck),
+        DeckErrorKind::Unphysical,
+        (9, 20),
+        Some("materials[0].strength.tensile_strength"),
+        &["tensile strength >= 0", "got -5000000 Pa", "\"-5 MPa\""],
+    );
+    let deck = strength_deck(
+        "yield_stress = \"275 MPa\"\npoisson_ratio = 0.33\ntensile_strength = \"5 cm\"\n",
+    );
+    let e = error(&deck);
+    assert_eq!(e.kind, DeckErrorKind::WrongUnit, "{e}");
+    assert_eq!((e.line, e.column), (Some(9), Some(20)), "{e}");
+
     // A negative end time, line 3 column 12; a non-finite one likewise.
     check(
         &error("version = 1\n[run]\nend_time = \"-1 us\"\n"),

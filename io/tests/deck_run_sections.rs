@@ -13,6 +13,7 @@ use didymos_io::deck::{
 };
 use didymos_physics::hydro::Closure;
 use didymos_physics::shapes::Shape;
+use didymos_physics::strength::YieldAveraging;
 
 fn sets(args: &[&str]) -> Vec<String> {
     args.iter().map(|s| s.to_string()).collect()
@@ -176,6 +177,7 @@ fn rz_impact_deck_parses_to_si() {
         d.hydro,
         HydroSpec {
             closure: Closure::Compressibility,
+            mixed_cell_yield: YieldAveraging::AllMaterials,
             cfl: 0.45,
             max_volume_change: 0.2,
             dt_growth: 1.1,
@@ -264,6 +266,7 @@ y_lo = { type = "inflow", material = "air", velocity = [0, "340 m/s"], temperatu
 y_hi = "reflecting"
 [hydro]
 closure = "pressure_equilibrium"
+mixed_cell_yield = "strength_bearing"
 cfl = 0.3
 [[materials]]
 name = "air"
@@ -358,6 +361,7 @@ fn planar_and_one_d_decks_take_their_defaults() {
         other => panic!("{other:?}"),
     }
     assert_eq!(d.hydro.closure, Closure::PressureEquilibrium);
+    assert_eq!(d.hydro.mixed_cell_yield, YieldAveraging::StrengthBearing);
     assert_eq!(d.hydro.cfl, 0.3);
     assert_eq!(d.hydro.dt_growth, 1.1);
     // 1 bar = 1e5 Pa; 1 MJ/m = 1e6 J per metre of depth.
@@ -1062,7 +1066,7 @@ fn hydro_output_and_material_errors() {
     let amr = |line: &str| section("[amr]\n", line);
     let diag = |line: &str| section("[diagnostics]\n", line);
 
-    let cases: [(String, K, u32, &str, &str); 26] = [
+    let cases: [(String, K, u32, &str, &str); 27] = [
         (diag("target = [\"rock\"]\nsurface = \"1 cm\"\n"), K::UnknownMaterial, 11, "diagnostics.target[0]", "no material named `rock`"),
         (diag("threshold = 1.5\ntarget = [\"al\"]\nsurface = \"1 cm\"\n"), K::Unphysical, 13, "diagnostics.threshold", "expected a volume fraction in (0, 1), got 1.5"),
         (diag("surface = \"3 cm\"\ntarget = [\"al\"]\n"), K::Unphysical, 11, "diagnostics.surface", "expected a height inside the mesh, 0 to 0.02 m along its last axis, got 0.03 m"),
@@ -1075,6 +1079,7 @@ fn hydro_output_and_material_errors() {
         (hydro("fill_speed_cap = \"-5 km/s\"\n"), K::Unphysical, 18, "hydro.fill_speed_cap", "expected a speed > 0, got -5000"),
         (hydro("fill_speed_cap = \"5 km\"\n"), K::WrongUnit, 18, "hydro.fill_speed_cap", "a velocity is expected"),
         (hydro("closure = \"equal_stress\"\n"), K::UnknownVariant, 11, "hydro.closure", "unknown value `equal_stress`, expected one of `equal_strain`, `compressibility`, `pressure_equilibrium`"),
+        (hydro("mixed_cell_yield = \"solid_only\"\n"), K::UnknownVariant, 20, "hydro.mixed_cell_yield", "unknown value `solid_only`, expected `all_materials` or `strength_bearing`"),
         (hydro("cfl = \"0.4 s\"\n"), K::WrongUnit, 7, "hydro.cfl", "a dimensionless number is expected"),
         (amr("max_level = 9\n"), K::Unphysical, 13, "amr.max_level", "expected an integer from 0 to 6, got 9"),
         (amr("refine_materials = [\"rock\"]\n"), K::UnknownMaterial, 21, "amr.refine_materials[0]", "no material named `rock`"),

@@ -22,7 +22,10 @@ use didymos_physics::hydro::{
     BlockState, Boundaries, Boundary, HydroConfig, InflowState, Level, MaterialModel,
 };
 use didymos_physics::state::extra_fields;
-use didymos_physics::strength::{shear_from_bulk, ShearModulus, StrengthModel, VonMises};
+use didymos_physics::strength::{
+    shear_from_bulk, ShearModulus, StrengthModel, StrengthSpec, VonMises, VonMisesParams,
+    YieldAveraging, YieldConvention,
+};
 
 /// Al-6061 Mie–Grüneisen reference density, kg/m³, and bulk sound speed, m/s (the library
 /// entry `al6061-mg`, Stickle et al. 2020 Table 2).
@@ -784,23 +787,28 @@ fn cell_at(lvl: &Level<1>, x: f64, m: usize) -> (f64, f64) {
     panic!("no cell at {x}");
 }
 
-// A free surface holds the tension of a reflected pulse (tensile strength of a strength-bearing
-// solid in a cell shared with the fill, decision note 0019). Al-6061 with von Mises strength
-// (Y = 275 MPa, ν = 0.33) on [0, 1.0025] cm, its surface in the middle of a cell shared with the
-// 100 µbar background gas; a velocity of 20 m/s on [0.2, 0.4] cm splits into two elastic pulses
-// of 10 m/s and ρ0 c_L · 10 m/s = 0.17 GPa. The right one reflects at the surface: exactly
-// (linear elasticity), the surface moves at twice the pulse's velocity, 20 m/s, while the
-// pulse reflects, and stops when the pulse has gone back as a tension of the same amplitude
-// (below Y and below any tensile limit here, so nothing fails). If the shared cell could not
-// pull, the surface layer would leave at 20 m/s and the solid in it stretch without end. Bars
-// (from the smearing of the pulse's edges over ~10 cells of 52 µm): peak within 5 % of 20 m/s;
-// after the pulse, |u| ≤ 1 m/s and the solid in the surface cell within 0.1 % of ρ0.
-#[test]
-fn a_free_surface_holds_the_tension_of_a_reflected_pulse() {
+/// The reflected-pulse problem of the two tests below: Al-6061 with von Mises strength
+/// (Y = 275 MPa, ν = 0.33, tensile strength `tensile` Pa, `None`: the model's default) on
+/// [0, 1.0025] cm, its surface in the middle of a cell shared with the 100 µbar background
+/// gas; a velocity of 20 m/s on [0.2, 0.4] cm splits into two elastic pulses of 10 m/s and
+/// ρ0 c_L · 10 m/s = 0.17 GPa, the right one reflecting at the surface. Returns the surface
+/// cell's peak velocity while the pulse reflects, its velocity after the pulse has gone back
+/// (m/s) and the density of the solid in it then (kg/m³).
+fn reflected_pulse(tensile: Option<f64>) -> (f64, f64, f64) {
     let (n, x1, surface, up) = (384i64, 2e-2, 1.0025e-2, 20.0);
     let gas = library("background-gas", 4.0 / 3.0, true);
+    let mut solid = library("al6061-mg", 1.37, false);
+    let spec = StrengthSpec::VonMises(VonMisesParams {
+        yield_stress: Y_AL,
+        poisson_ratio: Some(NU),
+        shear_modulus: None,
+        yield_convention: YieldConvention::Equivalent,
+        melt: None,
+        tensile_strength: tensile,
+    });
+    solid.strength = Some(spec.build().expect("valid von Mises parameters"));
     let mut lvl = line_bc(
-        vec![al(Some(ShearModulus::PoissonRatio(NU)), Y_AL), gas],
+        vec![solid, gas],
         0.0,
         x1,
         n,
@@ -829,10 +837,90 @@ fn a_free_surface_holds_the_tension_of_a_reflected_pulse() {
     run_to(&mut lvl, t_tail + 0.3e-2 / c_l);
     let (u_after, rho_after) = cell_at(&lvl, surface, 0);
     println!(
-        "c_L {c_l:.1} m/s; surface peak {peak:.3} m/s, after {u_after:.4} m/s, solid density \
-         {rho_after:.2} kg/m³"
+        "tensile strength {tensile:?}: c_L {c_l:.1} m/s; surface peak {peak:.3} m/s, after \
+         {u_after:.4} m/s, solid density {rho_after:.2} kg/m³"
     );
+    (peak, u_after, rho_after)
+}
+
+// A free surface holds the tension of a reflected pulse (tensile strength of a strength-bearing
+// solid in a cell shared with the fill, decision note 0019; by default von Mises holds Y).
+// Exactly (linear elasticity), the surface moves at twice the pulse's velocity, 20 m/s, while
+// the pulse reflects, and stops when the pulse has gone back as a tension of the same
+// amplitude (0.17 GPa, below Y, so nothing fails). If the shared cell could not pull, the
+// surface layer would leave at 20 m/s and the solid in it stretch without end. Bars (from the
+// smearing of the pulse's edges over ~10 cells of 52 µm): peak within 5 % of 20 m/s; after the
+// pulse, |u| ≤ 1 m/s and the solid in the surface cell within 0.1 % of ρ0.
+#[test]
+fn a_free_surface_holds_the_tension_of_a_reflected_pulse() {
+    let up = 20.0;
+    let (peak, u_after, rho_after) = reflected_pulse(None);
     assert!((peak - up).abs() <= 0.05 * up, "peak {peak}");
     assert!(u_after.abs() <= 1.0, "after {u_after}");
     assert!((rho_after - RHO0).abs() <= 1e-3 * RHO0, "{rho_after}");
+}
+
+// The same pulse with the deck's `tensile_strength = "0 Pa"`: the surface cell cannot pull,
+// so it keeps the 20 m/s (twice the pulse's particle velocity) it has when the pulse has
+// reflected, as a strengthless material's does: the key reaches the hydro. Bar: within 5 %
+// of 20 m/s after the pulse (the bound of the peak above), where the default holds it at rest.
+#[test]
+fn a_free_surface_without_tensile_strength_separates() {
+    let up = 20.0;
+    let (_, u_after, _) = reflected_pulse(Some(0.0));
+    assert!((u_after - up).abs() <= 0.05 * up, "after {u_after}");
+}
+
+// The mixed-cell yield switch (`hydro.mixed_cell_yield`, decision note 0021). A uniform
+// mixture, half Al-6061 with von Mises strength (Y = 275 MPa) and half background gas, at rest,
+// its aluminium deviator set to a uniaxial state of equivalent stress 1.5 Y (s_xx = −2q/3,
+// s_yy = s_zz = q/3). With no strain the trial is the state itself; the return then gives,
+// exactly: averaged over all materials, the aluminium back on its own yield surface (√(3J2) = Y,
+// the cell deviator at ½ Y); averaged over the strength-bearing material only, its limit is
+// Y/φ = 2Y, so the state stays at 1.5 Y (the cell deviator at 0.75 Y). Bars 1e-12 relative
+// (round-off of the return's scaling and of the traceless projection).
+#[test]
+fn mixed_cell_yield_averaging_switch() {
+    let q0 = 1.5 * Y_AL;
+    for (averaging, want) in [
+        (YieldAveraging::AllMaterials, Y_AL),
+        (YieldAveraging::StrengthBearing, q0),
+    ] {
+        let gas = library("background-gas", 4.0 / 3.0, true);
+        let mut lvl = line_bc(
+            vec![al(Some(ShearModulus::PoissonRatio(NU)), Y_AL), gas],
+            0.0,
+            1e-2,
+            32,
+            Boundaries::all(Boundary::Outflow),
+        );
+        lvl.config.sweep.mixed_cell_yield = averaging;
+        let g_eos = &lvl.materials[1].eos;
+        let (rho_g, e_g) = (g_eos.reference_density(), g_eos.reference_energy());
+        lvl.paint(1, rho_g, e_g, [0.0; 3], &|_, _| 1.0);
+        lvl.paint(0, RHO0, 0.0, [0.0; 3], &|_, _| 0.5);
+        for b in lvl.blocks.iter_mut() {
+            let nc = b.ncell();
+            for c in b.interior.cells() {
+                let i = b.index(c);
+                for (q, v) in [-2.0 * q0 / 3.0, q0 / 3.0, q0 / 3.0].iter().enumerate() {
+                    b.extra[q * nc + i] = *v;
+                }
+            }
+        }
+        lvl.fill_ghosts();
+        lvl.step(1e-9).unwrap();
+        let mut worst = 0.0f64;
+        for b in &lvl.blocks {
+            let nc = b.ncell();
+            for c in b.interior.cells() {
+                let i = b.index(c);
+                let s: Vec<f64> = (0..3).map(|q| b.extra[q * nc + i]).collect();
+                let q = (1.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2])).sqrt();
+                worst = worst.max((q / want - 1.0).abs());
+            }
+        }
+        println!("{averaging:?}: equivalent stress within {worst:.2e} of {want:.4e} Pa");
+        assert!(worst < 1e-12, "{averaging:?}: {worst:e}");
+    }
 }

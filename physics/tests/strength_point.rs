@@ -23,6 +23,7 @@ fn von_mises(y: f64) -> Box<dyn StrengthModel> {
         shear_modulus: Some(G),
         yield_convention: YieldConvention::Equivalent,
         melt: None,
+        tensile_strength: None,
     })
     .build()
     .expect("valid von Mises parameters")

@@ -19,7 +19,7 @@ use didymos_physics::eos::{
 };
 use didymos_physics::hydro::Closure;
 use didymos_physics::shapes::Shape;
-use didymos_physics::strength::{StrengthSpec, VonMisesParams};
+use didymos_physics::strength::{StrengthSpec, VonMisesParams, YieldAveraging};
 use didymos_physics::units::{self, Kind};
 use serde::de::{
     self, DeserializeOwned, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor,
@@ -227,6 +227,8 @@ pub(crate) struct InflowInput {
 pub(crate) struct HydroInput {
     #[serde(default)]
     pub(crate) closure: Option<Closure>,
+    #[serde(default)]
+    pub(crate) mixed_cell_yield: Option<YieldAveraging>,
     #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]
     pub(crate) cfl: Option<f64>,
     #[serde(default, deserialize_with = "units::opt::dimensionless::deserialize")]

@@ -15,6 +15,7 @@ use super::{Context, DeckError, DeckErrorKind, Material, Run};
 use didymos_amr::CoordSys;
 use didymos_physics::hydro::{Closure, HydroConfig};
 use didymos_physics::shapes::{Shape, ShapeError, DEFAULT_SAMPLES};
+use didymos_physics::strength::YieldAveraging;
 use didymos_physics::units::{self, Dimension};
 use serde::ser::SerializeStruct;
 use serde::{Serialize, Serializer};
@@ -218,6 +219,11 @@ pub struct HydroSpec {
     /// Mixed-cell closure: `"compressibility"` (default), `"equal_strain"` or
     /// `"pressure_equilibrium"`.
     pub closure: Closure,
+    /// Yield of a cell that holds a strength-bearing material and others: `"all_materials"`
+    /// (default; the volume-fraction average over every material, gas and void at Y = 0) or
+    /// `"strength_bearing"` (over the strength-bearing materials only), CTH-like switches for
+    /// like-for-like comparisons.
+    pub mixed_cell_yield: YieldAveraging,
     /// Courant number on |u| + c per direction (dimensionless), in (0, 1); default 0.45.
     pub cfl: f64,
     /// Largest relative volume change of a cell in one cycle (dimensionless), in (0, 1);
@@ -241,6 +247,7 @@ impl Default for HydroSpec {
         let c = HydroConfig::default();
         Self {
             closure: c.sweep.closure,
+            mixed_cell_yield: c.sweep.mixed_cell_yield,
             cfl: c.cfl,
             max_volume_change: c.max_volume_change,
             dt_growth: c.dt_growth,
@@ -771,6 +778,7 @@ pub(super) fn hydro(ctx: &Context<'_>, h: HydroInput) -> Result<HydroSpec, DeckE
     let d = HydroSpec::default();
     let spec = HydroSpec {
         closure: h.closure.unwrap_or(d.closure),
+        mixed_cell_yield: h.mixed_cell_yield.unwrap_or(d.mixed_cell_yield),
         cfl: h.cfl.unwrap_or(d.cfl),
         max_volume_change: h.max_volume_change.unwrap_or(d.max_volume_change),
         dt_growth: h.dt_growth.unwrap_or(d.dt_growth),

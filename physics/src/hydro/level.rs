@@ -331,6 +331,10 @@ pub struct Level<const D: usize> {
     pub dt_last: f64,
     /// Largest relative volume change in the last cycle.
     pub last_volume_change: f64,
+    /// Where the largest relative volume change of the cycle so far is: (value, refinement
+    /// level, global cell on that level; a regrid may renumber the blocks). For the time-step
+    /// report only; not part of the state.
+    volume_change_at: (f64, usize, [i64; 3]),
     /// What crossed the domain boundary so far.
     pub budget: BoundaryBudget,
     /// How many cycles each limit set the step: CFL, volume change, growth, end time.
@@ -489,6 +493,7 @@ impl<const D: usize> Level<D> {
             cycle: 0,
             dt_last: 0.0,
             last_volume_change: 0.0,
+            volume_change_at: (0.0, 0, [0; 3]),
             budget: BoundaryBudget::new(nm, D),
             dt_limit_counts: [0; 4],
             phase_seconds: PhaseTimes::default(),
@@ -1475,32 +1480,68 @@ impl<const D: usize> Level<D> {
                     let u = b.mom[d * n + i] / mass;
                     let rate = (u.abs() + cs) / dx[d];
                     if rate > best.0 {
-                        let mut text = format!(
-                            "(|u| + c)/dx = {rate:.3e} 1/s along axis {d} (u = {u:.4e} m/s, c = {cs:.4e} m/s, dx = {:.4e} m, level {})",
-                            dx[d], b.level
+                        let text = format!(
+                            "(|u| + c)/dx = {rate:.3e} 1/s along axis {d} (u = {u:.4e} m/s, c = {cs:.4e} m/s, dx = {:.4e} m, level {}){}",
+                            dx[d],
+                            b.level,
+                            self.cell_materials_text(b, i)
                         );
-                        for (m, mat) in self.materials.iter().enumerate().take(nm) {
-                            let k = m * n + i;
-                            if b.vol[k] > 0.0 && b.mass[k] > 0.0 {
-                                let (rho, e) = (b.mass[k] / b.vol[k], b.ie[k] / b.mass[k]);
-                                let p = mat.eos.evaluate(rho, e).p;
-                                text.push_str(&format!(
-                                    "; `{}`: fraction {:.3e}, density {rho:.4e} kg/m^3, energy {e:.4e} J/kg, pressure {p:.4e} Pa",
-                                    mat.name,
-                                    b.vol[k] / vol
-                                ));
-                            }
-                        }
                         best = (rate, bi, c.0.to_vec(), text);
                     }
                 }
             }
         }
-        let text = format!(
+        let mut text = format!(
             "{}; last cycle's largest relative volume change {:.3e}",
             best.3, self.last_volume_change
         );
+        // Where that change was, when this level saw it (a step limited by the volume change,
+        // not the CFL, is set there).
+        let (dv, level, cell) = &self.volume_change_at;
+        if *dv > 0.0 {
+            let c = IntVect(std::array::from_fn(|d| cell[d]));
+            let found = self
+                .blocks
+                .iter()
+                .enumerate()
+                .find(|(_, b)| b.level as usize == *level && b.interior.contains(c));
+            if let Some((bi, b)) = found {
+                let i = b.index(c);
+                let mass: f64 = (0..nm).map(|m| b.mass[m * b.ncell() + i]).sum();
+                let u: Vec<String> = (0..D)
+                    .map(|d| format!("{:.4e}", b.mom[d * b.ncell() + i] / mass.max(1e-300)))
+                    .collect();
+                text.push_str(&format!(
+                    ", in block {bi}, cell {:?} (level {}, velocity [{}] m/s){}",
+                    &cell[..D],
+                    b.level,
+                    u.join(", "),
+                    self.cell_materials_text(b, i)
+                ));
+            }
+        }
         (best.1, best.2, text)
+    }
+
+    /// "; `name`: fraction …, density …, energy …, pressure …" for each material in cell `i`
+    /// of `b` (volume fractions of the cell's material volume).
+    fn cell_materials_text(&self, b: &BlockState<D>, i: usize) -> String {
+        let (nm, n) = (self.nmat(), b.ncell());
+        let vol: f64 = (0..nm).map(|m| b.vol[m * n + i]).sum();
+        let mut text = String::new();
+        for (m, mat) in self.materials.iter().enumerate().take(nm) {
+            let k = m * n + i;
+            if b.vol[k] > 0.0 && b.mass[k] > 0.0 {
+                let (rho, e) = (b.mass[k] / b.vol[k], b.ie[k] / b.mass[k]);
+                let p = mat.eos.evaluate(rho, e).p;
+                text.push_str(&format!(
+                    "; `{}`: fraction {:.3e}, density {rho:.4e} kg/m^3, energy {e:.4e} J/kg, pressure {p:.4e} Pa",
+                    mat.name,
+                    b.vol[k] / vol
+                ));
+            }
+        }
+        text
     }
 
     /// Takes one cycle with the step chosen by [`Level::next_dt`] toward `t_end` (s), counting
@@ -1525,6 +1566,7 @@ impl<const D: usize> Level<D> {
     /// alternating order (or, with [`HydroConfig::symmetric_split`], the average of both
     /// orders).
     pub fn step(&mut self, dt: f64) -> Result<(), StepError> {
+        self.volume_change_at = (0.0, 0, [0; 3]);
         let max_dv = if self.config.symmetric_split && D > 1 {
             self.step_symmetric(dt)?
         } else {
@@ -1719,6 +1761,7 @@ impl<const D: usize> Level<D> {
                     let mass_buf = &mut mass_buf[..nm];
                     let mut out = BlockSweep {
                         max_dv: 0.0,
+                        max_dv_cell: [0; 3],
                         fill: FillTally::new(D),
                         boundary: Vec::new(),
                         plastic_work: 0.0,
@@ -1803,7 +1846,11 @@ impl<const D: usize> Level<D> {
                                 detail,
                             }
                         })?;
-                        out.max_dv = out.max_dv.max(st.max_volume_change);
+                        if st.max_volume_change > out.max_dv {
+                            out.max_dv = st.max_volume_change;
+                            out.max_dv_cell[..D].copy_from_slice(&start.0);
+                            out.max_dv_cell[d] += st.max_volume_change_cell as i64;
+                        }
                         out.fill.energy += st.floor_energy - st.cap_energy;
                         out.plastic_work += st.plastic_work;
                         let mut t = 0;
@@ -1896,6 +1943,10 @@ impl<const D: usize> Level<D> {
         for (bi, r) in results.into_iter().enumerate() {
             let r = r?;
             max_dv = max_dv.max(r.max_dv);
+            if r.max_dv > self.volume_change_at.0 {
+                let level = self.blocks[bi].level as usize;
+                self.volume_change_at = (r.max_dv, level, r.max_dv_cell);
+            }
             budget.fill_energy += r.fill.energy;
             budget.plastic_work += r.plastic_work;
             for (a, b) in budget.fill_momentum.iter_mut().zip(&r.fill.momentum) {
@@ -2527,6 +2578,8 @@ fn pencil_starts<const D: usize>(b: &BlockState<D>, d: usize) -> impl Iterator<I
 /// What one block's sweep returns.
 struct BlockSweep<const D: usize> {
     max_dv: f64,
+    /// The global cell of `max_dv` (the first D entries).
+    max_dv_cell: [i64; 3],
     fill: FillTally,
     /// Domain-boundary faces: high side?, face centre (m), flux.
     boundary: Vec<(bool, [f64; 3], FaceFlux)>,

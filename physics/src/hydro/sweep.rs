@@ -26,7 +26,8 @@ use super::riemann::{two_shock, FaceState};
 use crate::eos::{Eos, EosPoint};
 use crate::interface::{onion_skin_1d, onion_skin_2d, Axis, Face, Slab, CENTRE};
 use crate::strength::{
-    update_deviator, Deviator, MaterialPoint, StrengthModel, StressLayout, VelocityGradient,
+    update_deviator_scaled, Deviator, MaterialPoint, StrengthModel, StressLayout, VelocityGradient,
+    YieldAveraging,
 };
 
 /// Ghost cells at each end of a pencil. The remap flux through face k depends on cells
@@ -71,6 +72,9 @@ pub struct SweepParams {
     /// every cell, and the flow speed of cells that hold nothing but fill (see
     /// [`SweepStats::cap_energy`] and decision note 0010).
     pub fill_speed_cap: f64,
+    /// Yield of a mixed cell: averaged over all its materials (each material returns to its
+    /// own Y) or over its strength-bearing ones (each returns to Y/φ); decision note 0021.
+    pub mixed_cell_yield: YieldAveraging,
 }
 
 impl Default for SweepParams {
@@ -79,6 +83,7 @@ impl Default for SweepParams {
             closure: Closure::Compressibility,
             passive_fraction: 1.0e-6,
             fill_speed_cap: f64::INFINITY,
+            mixed_cell_yield: YieldAveraging::AllMaterials,
         }
     }
 }
@@ -218,6 +223,8 @@ pub struct FaceFlux {
 pub struct SweepStats {
     /// Largest |ΔV/V| of a Lagrangian cell.
     pub max_volume_change: f64,
+    /// The pencil cell (ghosts included) where it is.
+    pub max_volume_change_cell: usize,
     /// Energy added to interior cells by the materials' energy floors, J (per radian in r–z).
     pub floor_energy: f64,
     /// Energy removed from interior cells by the fill's speed caps, J.
@@ -707,21 +714,22 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
 }
 
 /// Advances the deviatoric stress of every strength-bearing material in cell `i` over the
-/// sweep: the velocity gradient's column along the sweep axis (∂u/∂x per material from its
-/// share `dvm` (m³) of the Lagrangian volume change, ∂v_t/∂x from the transverse face
-/// velocities) and, in a radial sweep, the hoop rate `hoop` (1/s); the Jaumann trial and the
-/// radial return of the material's model
-/// ([`update_deviator`]); the equivalent plastic strain accumulated. The deviatoric work is
+/// sweep: the velocity gradient's column along the sweep axis (∂u/∂x per material from the
+/// cell's normal strain rate and its share `dvm` (m³) of the Lagrangian volume change,
+/// ∂v_t/∂x from the transverse face velocities) and, in a radial sweep, the hoop rate
+/// (`rates` = (cell rate, hoop rate), 1/s); the Jaumann trial and the radial return of the
+/// material's model ([`update_deviator_scaled`], to Y or, averaged over the strength-bearing
+/// materials, to Y/φ); the equivalent plastic strain accumulated. The deviatoric work is
 /// already in the internal energy (the face tractions' work less the kinetic energy); the
 /// plastic work is part of it and is not added again.
 fn update_stresses(
     pc: &mut Pencil,
     mats: &[SweepMaterial],
     i: usize,
-    cell_rate: f64,
+    (cell_rate, hoop): (f64, f64),
     dvm: &[f64],
-    hoop: f64,
     dt: f64,
+    yield_averaging: YieldAveraging,
 ) -> f64 {
     let (n, nm, nt, nx) = (pc.n, pc.nmat, pc.ntrans, pc.nextra);
     let Some(layout) = pc.stress else {
@@ -770,7 +778,14 @@ fn update_stresses(
             *c = pc.extra[(m * nx + q) * n + i];
         }
         let mut s = layout.load(&comp[..nc]);
-        let out = update_deviator(model, &pt, &mut [], &grad, dt, &mut s);
+        // Averaged over the strength-bearing materials, the cell deviator φ s may reach Y:
+        // the material returns to Y/φ (1 in a cell of nothing but strength-bearing material).
+        let scale = if yield_averaging == YieldAveraging::StrengthBearing && phi > 0.0 {
+            1.0 / phi
+        } else {
+            1.0
+        };
+        let out = update_deviator_scaled(model, &pt, &mut [], &grad, dt, &mut s, scale);
         layout.store(&s, &mut comp[..nc]);
         for (q, c) in comp.iter().enumerate().take(nc) {
             pc.extra[(m * nx + q) * n + i] = *c;
@@ -1073,7 +1088,11 @@ pub fn sweep(
         }
         // Ghost cells are some other block's interior (or a mirror): only the interior counts.
         if i >= NG && i < n - NG {
-            stats.max_volume_change = stats.max_volume_change.max(((vl - v) / v).abs());
+            let change = ((vl - v) / v).abs();
+            if change > stats.max_volume_change {
+                stats.max_volume_change = change;
+                stats.max_volume_change_cell = i;
+            }
         }
         pc.scratch.vol_l[i] = vl;
         let (ul, ur) = (pc.scratch.ustar[i], pc.scratch.ustar[i + 1]);
@@ -1205,10 +1224,10 @@ pub fn sweep(
                 pc,
                 mats,
                 i,
-                (ur - ul) / (pc.xf[i + 1] - pc.xf[i]),
+                ((ur - ul) / (pc.xf[i + 1] - pc.xf[i]), hoop),
                 &dvm[..nm],
-                hoop,
                 dt,
+                params.mixed_cell_yield,
             );
             if i >= NG && i < n - NG {
                 stats.plastic_work += w;

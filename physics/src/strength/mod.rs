@@ -22,9 +22,9 @@ pub mod model;
 
 pub use model::{
     deviatoric_work, elastic_energy_density, jaumann_trial, mixed_cell_deviator,
-    mixed_cell_strength, radial_return, update_deviator, Deviator, MaterialPoint, NoStrength,
-    ReturnMap, ShearModulus, Spin, StepOutcome, Strength, StrengthModel, StressLayout, SymTensor,
-    VelocityGradient, VonMises, YieldAveraging,
+    mixed_cell_strength, radial_return, update_deviator, update_deviator_scaled, Deviator,
+    MaterialPoint, NoStrength, ReturnMap, ShearModulus, Spin, StepOutcome, Strength, StrengthModel,
+    StressLayout, SymTensor, VelocityGradient, VonMises, YieldAveraging,
 };
 
 use crate::eos::ParamError;
@@ -100,6 +100,15 @@ pub struct VonMisesParams {
     /// None: the model never melts (the caller may still flag a point as melted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub melt: Option<MeltSpec>,
+    /// Tension the material holds where it shares a cell with the background fill (a free
+    /// surface), Pa, ≥ 0 (decision note 0019). Default: the equivalent yield stress (a solid
+    /// in uniaxial tension yields at Y); 0: a free-surface cell cannot pull.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "units::opt::pressure"
+    )]
+    pub tensile_strength: Option<f64>,
 }
 
 impl VonMisesParams {
@@ -153,6 +162,17 @@ impl VonMisesParams {
                 "von_mises needs `poisson_ratio` (in (-1, 0.5)) or `shear_modulus` \
                  (a pressure > 0), or both",
             ));
+        }
+        if let Some(t) = self.tensile_strength {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(ParamError::new(
+                    "tensile_strength",
+                    format!(
+                        "expected a tensile strength >= 0 (a pressure, e.g. \"50 MPa\"; 0: \
+                         a free surface cannot pull), got {t} Pa"
+                    ),
+                ));
+            }
         }
         if let Some(m) = &self.melt {
             m.validate()?;
@@ -287,6 +307,7 @@ mod tests {
             shear_modulus: g,
             yield_convention: YieldConvention::Equivalent,
             melt: None,
+            tensile_strength: None,
         }
     }
 
@@ -303,6 +324,14 @@ mod tests {
             (vm(2.75e8, Some(-1.0), None), "poisson_ratio", "(-1, 0.5)"),
             (vm(2.75e8, None, Some(0.0)), "shear_modulus", "> 0"),
             (vm(2.75e8, None, None), "poisson_ratio", "or both"),
+            (
+                VonMisesParams {
+                    tensile_strength: Some(-1.0),
+                    ..vm(2.75e8, Some(0.33), None)
+                },
+                "tensile_strength",
+                ">= 0",
+            ),
         ];
         for (p, field, bound) in cases {
             let e = StrengthSpec::VonMises(p.clone()).validate().unwrap_err();

@@ -782,6 +782,23 @@ pub fn update_deviator<M: StrengthModel + ?Sized>(
     dt: f64,
     s: &mut Deviator,
 ) -> StepOutcome {
+    update_deviator_scaled(model, point, history, l, dt, s, 1.0)
+}
+
+/// [`update_deviator`] with the yield stress multiplied by `yield_scale` (dimensionless, ≥ 1)
+/// in the return: in a mixed cell averaged over its strength-bearing materials
+/// ([`YieldAveraging::StrengthBearing`]) a material returns to Y/φ, φ the cell's
+/// strength-bearing volume fraction, so that the cell deviator Σ f s can reach Y. The
+/// reported strength is the model's.
+pub fn update_deviator_scaled<M: StrengthModel + ?Sized>(
+    model: &M,
+    point: &MaterialPoint,
+    history: &mut [f64],
+    l: &VelocityGradient,
+    dt: f64,
+    s: &mut Deviator,
+    yield_scale: f64,
+) -> StepOutcome {
     let strength = model.strength(point, history);
     let out = if strength.is_fluid() {
         *s = SymTensor::ZERO;
@@ -795,7 +812,11 @@ pub fn update_deviator<M: StrengthModel + ?Sized>(
         }
     } else {
         let trial = jaumann_trial(s, l, strength.shear_modulus, dt);
-        let ret = radial_return(&trial, strength.yield_stress, strength.shear_modulus);
+        let ret = radial_return(
+            &trial,
+            strength.yield_stress * yield_scale,
+            strength.shear_modulus,
+        );
         *s = ret.stress;
         StepOutcome {
             strength,
@@ -814,17 +835,22 @@ pub fn update_deviator<M: StrengthModel + ?Sized>(
     out
 }
 
-/// How a mixed cell's shear modulus and yield stress are averaged when one cell deviator is
-/// updated (CTH-like switches, for like-for-like comparisons with codes that average).
+/// How a mixed cell's yield stress is averaged (CTH-like switches, for like-for-like
+/// comparisons with codes that average; deck key `hydro.mixed_cell_yield`, decision note 0021).
 ///
 /// Both are volume-fraction averages; they differ in which materials enter:
-/// `Σ f_m X_m / Σ f_m` over the chosen set, X = G or Y. Materials without strength (gas, void,
-/// melt) count with X = 0 in [`YieldAveraging::AllMaterials`], so interface cells are weakened
-/// in proportion to their non-solid volume; [`YieldAveraging::StrengthBearing`] leaves them out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// `Σ f_m Y_m / Σ f_m` over the chosen set. Materials without strength (gas, void, melt) count
+/// with Y = 0 in [`YieldAveraging::AllMaterials`], so interface cells are weakened in
+/// proportion to their non-solid volume; [`YieldAveraging::StrengthBearing`] leaves them out.
+/// With per-material deviators the first is what each material's own return to its Y gives
+/// (the cell deviator Σ f s is then bounded by Σ f Y); the second returns each material to
+/// Y/φ instead ([`update_deviator_scaled`]). [`mixed_cell_strength`] gives the averages of a
+/// single cell deviator, for G as well as Y.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum YieldAveraging {
-    /// Average over every material in the cell.
+    /// Average over every material in the cell (the default).
+    #[default]
     AllMaterials,
     /// Average over the materials that bear strength at this point (G > 0 and Y > 0).
     StrengthBearing,
@@ -915,6 +941,8 @@ pub struct VonMises {
     yield_stress: f64,
     shear: ShearModulus,
     melt: Option<MeltSpec>,
+    /// Tension held at a free surface, Pa.
+    tensile: f64,
 }
 
 impl VonMises {
@@ -937,6 +965,7 @@ impl VonMises {
             },
             yield_convention: super::YieldConvention::Equivalent,
             melt,
+            tensile_strength: None,
         };
         Self::from_params(&params)
     }
@@ -959,6 +988,9 @@ impl VonMises {
             yield_stress: p.equivalent_yield_stress(),
             shear,
             melt: p.melt,
+            tensile: p
+                .tensile_strength
+                .unwrap_or_else(|| p.equivalent_yield_stress()),
         })
     }
 
@@ -983,11 +1015,11 @@ impl StrengthModel for VonMises {
         "von_mises"
     }
 
-    /// The yield stress: von Mises bounds the stress difference, not the mean stress, and
-    /// the benchmark prescribes no tensile strength; a solid in uniaxial tension yields at Y
-    /// (decision note 0019).
+    /// The deck's `tensile_strength`, by default the yield stress: von Mises bounds the
+    /// stress difference, not the mean stress, and the benchmark prescribes no tensile
+    /// strength; a solid in uniaxial tension yields at Y (decision note 0019).
     fn tensile_strength(&self) -> f64 {
-        self.yield_stress
+        self.tensile
     }
 
     fn strength(&self, point: &MaterialPoint, _history: &[f64]) -> Strength {
@@ -1158,6 +1190,7 @@ mod tests {
             shear_modulus: None,
             yield_convention: YieldConvention::SqrtJ2,
             melt: Some(MeltSpec::Simon(SimonMelt::ALUMINIUM)),
+            tensile_strength: None,
         };
         let m = StrengthSpec::VonMises(p.clone()).build().unwrap();
         assert_eq!(m.model(), "von_mises");
