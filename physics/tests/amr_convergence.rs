@@ -6,8 +6,7 @@
 //! Shock position: the adaptive run's error against the exact position may exceed the uniform
 //! run's by 10 % of it plus half a finest cell (the resolution of the front measurement).
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::exact::{noh, GasState, Geometry as Sym, RiemannProblem, Sedov};
 use didymos_physics::hydro::{

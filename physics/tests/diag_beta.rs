@@ -16,8 +16,7 @@
 //! Measured: boundary flux 1.5 + 5.6e-11 (worst 3.8e-11 relative while the slab straddles the
 //! top, 35 cycles), CTH variant 1.5 + 2.4e-14, plane crossing 1.5 exactly.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::diag::BetaTally;
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, InflowState, Level};

@@ -12,9 +12,7 @@
 //! is exact for a flat floor and a vertical wall, so the remaining error is the curvature of the
 //! cavity within one or two cells (a few hundredths of a cell; the figures are printed).
 
-mod common;
-
-use common::ideal_gas;
+use crate::common::ideal_gas;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::diag::{crater_robust, crater_simple, CraterError, CraterSize, CraterSpec};
 use didymos_physics::hydro::{

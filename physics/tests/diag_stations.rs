@@ -9,8 +9,7 @@
 //! - a station in the rarefaction keeps the initial 1.0 (pressure only falls there);
 //! - the default lines are 0.5–5 cm down the vertical and the 45° line.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::diag::{default_lines, Stations};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level};

@@ -2,8 +2,7 @@
 //! Sod, two-material shock tubes (ideal gases; water–air with stiffened gas), and the Al-6061
 //! planar impact at 5 km/s (Mie–Grüneisen) with release at a free surface.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_physics::eos::Eos;
 use didymos_physics::exact::{GasState, RiemannProblem};
 use didymos_physics::hydro::{Level, MaterialModel};

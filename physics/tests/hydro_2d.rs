@@ -2,8 +2,7 @@
 //! outflow, determinism across thread counts, interface advection, and the Noh (cylindrical,
 //! spherical) and Sedov (r–z) problems against their exact solutions.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::exact::{noh, Geometry as Sym, Sedov};
 use didymos_physics::hydro::{

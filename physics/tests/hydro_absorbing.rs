@@ -3,8 +3,7 @@
 //! exact Riemann solution between the interior and the far field — and a weak wave leaves
 //! with little reflection. Lines on [0, 1] m, the absorbing side at x = 1.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{
     Boundaries, Boundary, HydroConfig, InflowFunction, InflowState, Level, MaterialModel,

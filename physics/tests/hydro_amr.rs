@@ -4,9 +4,7 @@
 //! a uniform flow uniform across the refinement boundaries, and give the same bits for any
 //! thread count.
 
-mod common;
-
-use common::{disk, ideal_gas, stiffened};
+use crate::common::{disk, ideal_gas, stiffened};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 

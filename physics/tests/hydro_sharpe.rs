@@ -56,8 +56,7 @@
 //! f = −p0 a τ²/(2ρ), c = c0), so that a failure of the elastic run can be told apart from a
 //! failure of the set-up.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 use didymos_physics::shapes::Shape;

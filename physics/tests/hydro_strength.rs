@@ -14,8 +14,7 @@
 //! Conventions: σ = −p I + s, tension positive; s in Pa on the mesh axes (r–z: x = r, y = z,
 //! zz = θθ). Yield stresses are in the equivalent convention, √(3 J2) ≤ Y.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::eos::Eos;
 use didymos_physics::hydro::{

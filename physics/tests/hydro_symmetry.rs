@@ -2,8 +2,7 @@
 //! problem symmetric under x ↔ y stays bitwise symmetric, and the averaged cycle keeps every
 //! conservation law.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level};
 

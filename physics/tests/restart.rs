@@ -13,8 +13,7 @@
 //! (N = 27), and the run is continued with a different thread count from the one it was
 //! snapshotted with.
 
-mod common;
-use common::*;
+use crate::common::*;
 use didymos_amr::tagging::Tag;
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{

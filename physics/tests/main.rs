@@ -1,0 +1,31 @@
+//! The integration tests of `didymos-physics` in one test binary (one build and link for
+//! all of them); each module is one topic.
+mod amr_convergence;
+mod common;
+mod diag_beta;
+mod diag_crater;
+mod diag_stations;
+mod eos_consistency;
+mod eos_gases;
+mod eos_materials;
+mod eos_mie_gruneisen;
+mod eos_proptest;
+mod eos_tillotson;
+mod exact_noh;
+mod exact_riemann;
+mod exact_sedov;
+mod hugoniot;
+mod hydro_1d;
+mod hydro_2d;
+mod hydro_absorbing;
+mod hydro_amr;
+mod hydro_sharpe;
+mod hydro_strength;
+mod hydro_symmetry;
+mod interface_onion_skin;
+mod interface_plane3d;
+mod interface_plic2d;
+mod restart;
+mod shapes_fractions;
+mod shapes_serde;
+mod strength_point;
