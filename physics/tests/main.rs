@@ -19,6 +19,7 @@ mod hydro_1d;
 mod hydro_2d;
 mod hydro_absorbing;
 mod hydro_amr;
+mod hydro_rz_modes;
 mod hydro_sharpe;
 mod hydro_strength;
 mod hydro_symmetry;

@@ -699,7 +699,19 @@ fn strength_state(pc: &mut Pencil, mats: &[SweepMaterial], dt: f64) {
                 sc.tau[t * nf + k] = pl.min(pr) * tau;
                 let (fl, fr) = (sc.s_nt[t * n + k - 1], sc.s_nt[t * n + k]);
                 sc.v_face[t * nf + k] = if rho_f > 0.0 {
-                    0.5 * (vl + vr) + 0.5 * dt * (fr - fl) / (rho_f * h)
+                    // ρ ∂v/∂t = ∂τ/∂x, and in a radial sweep (1/r) ∂(rτ)/∂r = ∂τ/∂r + τ/r
+                    // (on the axis 2 ∂τ/∂r): without the geometric part the predictor is
+                    // first order in r–z, worst next to the axis.
+                    let mut force = (fr - fl) / h;
+                    if pc.radial {
+                        let r_f = pc.xf[k];
+                        force += if r_f.abs() > 1e-9 * h {
+                            0.5 * (fl + fr) / r_f
+                        } else {
+                            (fr - fl) / h
+                        };
+                    }
+                    0.5 * (vl + vr) + 0.5 * dt * force / rho_f
                 } else {
                     0.5 * (vl + vr)
                 };
@@ -1033,7 +1045,14 @@ pub fn sweep(
                 geo = s.u[i] / s.cen[i];
             }
             let off = if side > 0.0 { s.off_hi[i] } else { s.off_lo[i] };
-            let ut = -(s.dp[i] / h) / rho;
+            let mut ut = -(s.dp[i] / h) / rho;
+            if strong && pc.radial {
+                // ρ ∂u_r/∂t = ∂σ_rr/∂r + (σ_rr − σ_θθ)/r: the deviatoric part of the hoop
+                // source, (s_rr − s_θθ)/r̄ (the pressure's cancels against the area change).
+                // Without it the half-step face states are first order in a radial sweep
+                // (the r–z Bessel modes measure it).
+                ut += (s.s_nn[i] - s.s_hoop[i]) / (rho * s.cen[i]);
+            }
             let pt = if strong && geo != 0.0 {
                 div += geo;
                 -rho * c2 * div + 2.0 * s.phi[i] * s.z_shear[i] * geo
@@ -1053,7 +1072,21 @@ pub fn sweep(
                 s: s.s[i],
             }
         };
-        let (us, ps) = two_shock(&state(l, 1.0), &state(r, -1.0));
+        // A reflecting wall faces the mirror image of the inner cell's face state. The ghost
+        // cell holds the mirrored cell, but its own half-step evolution is not the mirror
+        // image where the geometry is not symmetric about the wall (the r-dependent sources of
+        // a radial sweep at an outer wall): that gave the wall cell a first-order error.
+        let mirror = |f: FaceState| FaceState { u: -f.u, ..f };
+        let (left, right) = if pc.wall[0] && k == NG {
+            let r_state = state(r, -1.0);
+            (mirror(r_state), r_state)
+        } else if pc.wall[1] && k == n - NG {
+            let l_state = state(l, 1.0);
+            (l_state, mirror(l_state))
+        } else {
+            (state(l, 1.0), state(r, -1.0))
+        };
+        let (us, ps) = two_shock(&left, &right);
         let floor = s.floor[l].max(s.floor[r]);
         pc.scratch.ustar[k] = us;
         // A face next to a material that cannot take tension (a gas: floor 0) cannot pull:
