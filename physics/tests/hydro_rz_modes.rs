@@ -19,15 +19,12 @@
 //! amplitude U = 1 m/s strains it by U/c ~ 2e-4: linear to 1e-3 (dK/dp ≈ 4.5).
 
 use crate::common::*;
+use crate::common::{AL_C0 as C0, AL_RHO0 as RHO0};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 use didymos_physics::state::extra_fields;
-use didymos_physics::strength::{shear_from_bulk, ShearModulus, StrengthModel, VonMises};
+use didymos_physics::strength::shear_from_bulk;
 
-/// Al-6061 Mie–Grüneisen reference density, kg/m³, and bulk sound speed, m/s (the library
-/// entry `al6061-mg`, Stickle et al. 2020 Table 2).
-const RHO0: f64 = 2703.0;
-const C0: f64 = 5220.0;
 /// Poisson ratio of the test medium.
 const NU: f64 = 1.0 / 3.0;
 /// First positive zero of J1 (Abramowitz & Stegun Table 9.5).
@@ -73,16 +70,6 @@ fn r_mean(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
         .map(|(x, w)| w * (c + h * x) * f(c + h * x))
         .sum();
     num * h / (0.5 * (b * b - a * a))
-}
-
-/// The library Al-6061, elastic with the constant shear modulus `g` Pa when given.
-fn aluminium(g: Option<f64>) -> MaterialModel {
-    let mut mat = library("al6061-mg", 1.37, false);
-    mat.strength = g.map(|g| {
-        Box::new(VonMises::new(1e15, ShearModulus::Constant(g), None).expect("valid parameters"))
-            as Box<dyn StrengthModel>
-    });
-    mat
 }
 
 /// Which mode.
@@ -155,7 +142,7 @@ fn run_mode(mode: Mode, nr: i64, strength: bool) -> ModeRun {
         IntVect::new([nr, nz]),
     )
     .unwrap();
-    let mat = aluminium(strength.then_some(g));
+    let mat = aluminium_with(strength.then_some(g), 1e15);
     let mats: Vec<MaterialModel> = vec![mat];
     let mut lvl = Level::new(
         geom,
@@ -354,7 +341,7 @@ fn spherical_pulse(n: i64, strength: bool) -> [f64; 3] {
         IntVect::new([n, n]),
     )
     .unwrap();
-    let mat = aluminium(strength.then_some(g));
+    let mat = aluminium_with(strength.then_some(g), 1e15);
     let mut lvl = Level::new(
         geom,
         [16, 16],

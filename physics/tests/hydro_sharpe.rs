@@ -57,16 +57,13 @@
 //! failure of the set-up.
 
 use crate::common::*;
+use crate::common::{AL_C0 as C0, AL_RHO0 as RHO0};
 use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::hydro::{Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 use didymos_physics::shapes::Shape;
 use didymos_physics::state::extra_fields;
-use didymos_physics::strength::{shear_from_bulk, ShearModulus, StrengthModel, VonMises};
+use didymos_physics::strength::shear_from_bulk;
 
-/// Al-6061 Mie–Grüneisen reference density, kg/m³, and bulk sound speed, m/s (the library
-/// entry `al6061-mg`, Stickle et al. 2020 Table 2).
-const RHO0: f64 = 2703.0;
-const C0: f64 = 5220.0;
 /// Poisson ratio chosen for the test (ζ = 1/2 exactly).
 const NU: f64 = 1.0 / 3.0;
 /// A yield stress no state of the test reaches (the equivalent stress stays below 50 MPa): the
@@ -285,13 +282,7 @@ fn reference_state_of_the_medium() {
 /// Al-6061 (library Mie–Grüneisen) with elastic von Mises strength of constant `g` (Pa), or a
 /// fluid (`None`).
 fn aluminium(g: Option<f64>) -> MaterialModel {
-    let mut m = library("al6061-mg", 1.37, false);
-    m.strength = g.map(|g| {
-        Box::new(
-            VonMises::new(Y_ELASTIC, ShearModulus::Constant(g), None).expect("valid parameters"),
-        ) as Box<dyn StrengthModel>
-    });
-    m
+    aluminium_with(g, Y_ELASTIC)
 }
 
 /// One bilinear-stencil entry: block, cell index, weight, sign of u_r, sign of u_z.

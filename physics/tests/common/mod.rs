@@ -5,6 +5,7 @@ use didymos_amr::{CoordSys, Geometry, IntVect};
 use didymos_physics::eos::{EosSpec, IdealGasParams, StiffenedGasParams};
 use didymos_physics::hydro::{BlockState, Boundaries, Boundary, HydroConfig, Level, MaterialModel};
 use didymos_physics::materials;
+use didymos_physics::strength::{ShearModulus, StrengthModel, VonMises};
 
 /// Ideal gas with c_v = 1 (the verification problems are dimensionless).
 pub fn ideal_gas(gamma: f64) -> MaterialModel {
@@ -55,6 +56,22 @@ pub fn library(name: &str, shock_slope: f64, gas: bool) -> MaterialModel {
         background: gas,
         strength: None,
     }
+}
+
+/// Al-6061 Mie–Grüneisen reference density, kg/m³, and bulk sound speed, m/s (the library
+/// entry `al6061-mg`, Stickle et al. 2020 Table 2).
+pub const AL_RHO0: f64 = 2703.0;
+pub const AL_C0: f64 = 5220.0;
+
+/// The library Al-6061 (Mie–Grüneisen) with von Mises strength of yield `y` Pa and the
+/// constant shear modulus `g` Pa, or a fluid (`None`).
+pub fn aluminium_with(g: Option<f64>, y: f64) -> MaterialModel {
+    let mut m = library("al6061-mg", 1.37, false);
+    m.strength = g.map(|g| {
+        Box::new(VonMises::new(y, ShearModulus::Constant(g), None).expect("valid parameters"))
+            as Box<dyn StrengthModel>
+    });
+    m
 }
 
 /// Fraction of the 1-D cell [lo, hi] inside [a, b].
