@@ -40,7 +40,13 @@ fn check(label: &str, eos: &dyn Eos, rho: f64, e: f64, e_scale: f64) -> bool {
     );
     let fd_rho = derivative(|r| eos.pressure(r, e), rho, 1e-4 * rho);
     let fd_e = derivative(|x| eos.pressure(rho, x), e, 1e-4 * e.abs().max(e_scale));
-    let fd_c2 = fd_rho + pt.p / (rho * rho) * fd_e;
+    // Tillotson takes ∂p/∂ρ|_e at no less than 0 in the sound speed (decision note 0023).
+    let fd_rho_c2 = if eos.model() == "tillotson" {
+        fd_rho.max(0.0)
+    } else {
+        fd_rho
+    };
+    let fd_c2 = fd_rho_c2 + pt.p / (rho * rho) * fd_e;
     assert!(
         rel(pt.dp_drho, fd_rho) < TOL,
         "{label} (ρ {rho}, e {e}): dp/dρ {} vs FD {fd_rho} (rel {:.2e})",

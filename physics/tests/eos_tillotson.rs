@@ -278,3 +278,47 @@ fn cold_curve_temperature() {
         }
     }
 }
+
+/// A hot, strongly expanded basalt state of the kind a vapour sliver in the fill reaches in
+/// Case 1b at 26 µs (ρ 130 kg/m³ = 0.048 ρ0, e 7.2 MJ/kg, p ≈ 10⁸ Pa): the expanded branch's
+/// exponentials make ∂p/∂ρ|_e negative there, and the thermodynamic c² = ∂p/∂ρ|_e +
+/// (p/ρ²) ∂p/∂e fell to the floor (31 m/s), a release speed p/(ρc) of 3·10⁴ m/s. The sound
+/// speed takes ∂p/∂ρ|_e ≥ 0 (decision note 0023): c² is the thermal part (p/ρ²) ∂p/∂e, which
+/// the expanded branch bounds below by a·p/ρ (∂p/∂e ≥ aρ). Derivatives by central
+/// differences (relative tolerance 1e-6, their truncation error at a 1e-5 step).
+#[test]
+fn expanded_hot_states_keep_the_thermal_sound_speed() {
+    let p = params("basalt-tillotson");
+    let eos = Tillotson::new(p.clone());
+    for (rho, e) in [(130.0, 7.2e6), (100.0, 7.2e6), (130.0, 6.5e6)] {
+        let pt = eos.evaluate(rho, e);
+        let h_r = 1e-5 * rho;
+        let h_e = 1e-5 * e;
+        let dp_drho = (eos.pressure(rho + h_r, e) - eos.pressure(rho - h_r, e)) / (2.0 * h_r);
+        let dp_de = (eos.pressure(rho, e + h_e) - eos.pressure(rho, e - h_e)) / (2.0 * h_e);
+        assert!(pt.p > 0.0, "ρ {rho}, e {e}: p {}", pt.p);
+        assert!(
+            dp_drho < 0.0,
+            "ρ {rho}, e {e}: ∂p/∂ρ {dp_drho} (the case under test)"
+        );
+        let thermal = pt.p / (rho * rho) * dp_de;
+        assert!(
+            rel(pt.c2, thermal) < 1e-6,
+            "ρ {rho}, e {e}: c² {} vs (p/ρ²) ∂p/∂e {thermal}",
+            pt.c2
+        );
+        assert!(
+            pt.c2 >= p.a * pt.p / rho,
+            "ρ {rho}, e {e}: c² {} below a p/ρ {}",
+            pt.c2,
+            p.a * pt.p / rho
+        );
+        println!(
+            "ρ {rho} kg/m³, e {e:.2e} J/kg: p {:.3e} Pa, ∂p/∂ρ|_e {dp_drho:.3e} m²/s², c {:.1} m/s, \
+             p/(ρc) {:.1} m/s",
+            pt.p,
+            pt.c2.sqrt(),
+            pt.p / (rho * pt.c2.sqrt())
+        );
+    }
+}

@@ -642,6 +642,29 @@ fn sharpe_cavity_fluid_limit_rz() {
 // (`hydro_rz_modes::spherical_pulse_fluid_and_elastic`). What remains is in the cavity's pole:
 // the cells where the gas meets the solid on the axis, whose displacement runs ahead from the
 // first passage of the front (u/u_static 1.45 against 1.27 exact at 1.7 a/c_L, 1.8 at the end).
+// What that error is, measured at a = 16 cells:
+// - a smooth function of direction, not of the axis cells alone: mean errors at 1.5 a of 3.3 %
+//   at 0°, 4.8 % at 45°, 17 % at 60°, 41 % at 75°, 52 % at 85°, 58 % at 90°: the cap where the
+//   interface normal lies along z responds too strongly;
+// - a property of cells shared by a strength-bearing and a strengthless material, not of the
+//   gas's lightness: the pressurised ball of this file with the ball a second, strengthless
+//   aluminium (same EOS, dense, no gas) has a direction spread of 16.5 % (end displacement at
+//   1.5 a 3.46e-8 m at 90° against 2.72e-8 m at 0°); with the ball a second elastic aluminium,
+//   2.7 %; as the same material, 1.6 %;
+// - at the end the solid next to the pole is in volumetric compression (p 1.7e7 Pa at 1.09 a
+//   on the axis, against 1.7e6 Pa at 0° and 0 in the static Lamé field) and its tangential
+//   stress is compressive (−1.0e7 Pa; Lamé +7.6e6 Pa): the cap is squeezed towards the axis
+//   instead of stretched. At the pole all of the curvature term 2(σ_RR − σ_TT)/R of the radial
+//   equation comes from ∂σ_rz/∂r + σ_rz/r and ∂σ_rz/∂z, at 0° half of it from the hoop term;
+// - not changed by: the normal strain rate of the shared cells (the cell's, the material's own,
+//   or the φ blend); the face traction share (min φ, mean φ, φ², 1, or only between pure
+//   cells: 16.5–28 %); dropping the hoop source of the half-step predictor in shared cells
+//   (17.7 %). Dropping the deviatoric hoop stress of the shared cells in the r-momentum halves
+//   the spread (8.5 %) by weakening 0° as well, so it is not a fix; a one-sided shear traction
+//   at faces onto the strengthless side is unstable.
+// A traction-free condition on the reconstructed interface (the solid's shear projected with
+// the interface normal of the volume fractions) is the likely remedy; the r–z Bessel modes of
+// `hydro_rz_modes` verify the hoop term against exact solutions meanwhile.
 #[test]
 #[ignore = "fails on the axis: the elastic displacement at 90° is 52–58 % off (mean) while 0° \
             and 45° are within 7 % (see the comment above the test)"]

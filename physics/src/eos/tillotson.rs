@@ -375,7 +375,13 @@ impl Eos for Tillotson {
 
     fn evaluate(&self, rho: f64, e: f64) -> EosPoint {
         let (p, dp_drho, dp_de) = self.raw(rho, e);
-        let raw = dp_drho + p / (rho * rho) * dp_de;
+        // c² = ∂p/∂ρ|_e + (p/ρ²) ∂p/∂e. In the expanded branch the exponential factors make
+        // ∂p/∂ρ|_e negative for hot, strongly expanded states, and c² falls to a few m/s while
+        // p stays at 10⁸ Pa; the release speed p/(ρc) of such a state (a vapour sliver in the
+        // fill) then reaches tens of km/s and collapses the time step. The sound speed takes
+        // ∂p/∂ρ|_e at no less than 0, so c² is at least the thermal part (decision note 0023).
+        let thermal = p / (rho * rho) * dp_de;
+        let raw = dp_drho.max(0.0) + thermal;
         EosPoint {
             p,
             c2: if raw > 0.0 { raw } else { self.c2_floor },
