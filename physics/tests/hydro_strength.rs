@@ -871,19 +871,26 @@ fn a_free_surface_without_tensile_strength_separates() {
 }
 
 // The mixed-cell yield switch (`hydro.mixed_cell_yield`, decision note 0021). A uniform
-// mixture, half Al-6061 with von Mises strength (Y = 275 MPa) and half background gas, at rest,
-// its aluminium deviator set to a uniaxial state of equivalent stress 1.5 Y (s_xx = −2q/3,
-// s_yy = s_zz = q/3). With no strain the trial is the state itself; the return then gives,
-// exactly: averaged over all materials, the aluminium back on its own yield surface (√(3J2) = Y,
-// the cell deviator at ½ Y); averaged over the strength-bearing material only, its limit is
-// Y/φ = 2Y, so the state stays at 1.5 Y (the cell deviator at 0.75 Y). Bars 1e-12 relative
-// (round-off of the return's scaling and of the traceless projection).
+// mixture of Al-6061 with von Mises strength (Y = 275 MPa) and background gas, at rest, its
+// aluminium deviator set to a uniaxial state of equivalent stress q0 (s_xx = −2q0/3,
+// s_yy = s_zz = q0/3). With no strain the trial is the state itself; the return then gives,
+// exactly: averaged over all materials, the aluminium back on its own yield surface (√(3J2) =
+// Y); averaged over the strength-bearing material only, its limit is Y/max(φ, ½): in a
+// half-aluminium cell 2Y, so a state at 1.5 Y stays; in a quarter-aluminium cell also 2Y (the
+// bound; Y/φ would be 4Y), so a state at 3 Y returns to 2 Y. Bars 1e-12 relative (round-off of
+// the return's scaling and of the traceless projection).
 #[test]
 fn mixed_cell_yield_averaging_switch() {
-    let q0 = 1.5 * Y_AL;
-    for (averaging, want) in [
-        (YieldAveraging::AllMaterials, Y_AL),
-        (YieldAveraging::StrengthBearing, q0),
+    for (phi, q0, averaging, want) in [
+        (0.5, 1.5 * Y_AL, YieldAveraging::AllMaterials, Y_AL),
+        (0.5, 1.5 * Y_AL, YieldAveraging::StrengthBearing, 1.5 * Y_AL),
+        (0.25, 3.0 * Y_AL, YieldAveraging::AllMaterials, Y_AL),
+        (
+            0.25,
+            3.0 * Y_AL,
+            YieldAveraging::StrengthBearing,
+            2.0 * Y_AL,
+        ),
     ] {
         let gas = library("background-gas", 4.0 / 3.0, true);
         let mut lvl = line_bc(
@@ -897,7 +904,7 @@ fn mixed_cell_yield_averaging_switch() {
         let g_eos = &lvl.materials[1].eos;
         let (rho_g, e_g) = (g_eos.reference_density(), g_eos.reference_energy());
         lvl.paint(1, rho_g, e_g, [0.0; 3], &|_, _| 1.0);
-        lvl.paint(0, RHO0, 0.0, [0.0; 3], &|_, _| 0.5);
+        lvl.paint(0, RHO0, 0.0, [0.0; 3], &move |_, _| phi);
         for b in lvl.blocks.iter_mut() {
             let nc = b.ncell();
             for c in b.interior.cells() {
@@ -919,7 +926,7 @@ fn mixed_cell_yield_averaging_switch() {
                 worst = worst.max((q / want - 1.0).abs());
             }
         }
-        println!("{averaging:?}: equivalent stress within {worst:.2e} of {want:.4e} Pa");
-        assert!(worst < 1e-12, "{averaging:?}: {worst:e}");
+        println!("{averaging:?}, φ = {phi}: equivalent stress within {worst:.2e} of {want:.4e} Pa");
+        assert!(worst < 1e-12, "{averaging:?}, φ = {phi}: {worst:e}");
     }
 }

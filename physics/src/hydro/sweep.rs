@@ -27,7 +27,7 @@ use crate::eos::{Eos, EosPoint};
 use crate::interface::{onion_skin_1d, onion_skin_2d, Axis, Face, Slab, CENTRE};
 use crate::strength::{
     update_deviator_scaled, Deviator, MaterialPoint, StrengthModel, StressLayout, VelocityGradient,
-    YieldAveraging,
+    YieldAveraging, STRENGTH_BEARING_MIN_FRACTION,
 };
 
 /// Ghost cells at each end of a pencil. The remap flux through face k depends on cells
@@ -791,9 +791,10 @@ fn update_stresses(
         }
         let mut s = layout.load(&comp[..nc]);
         // Averaged over the strength-bearing materials, the cell deviator φ s may reach Y:
-        // the material returns to Y/φ (1 in a cell of nothing but strength-bearing material).
+        // the material returns to Y/φ (1 in a cell of nothing but strength-bearing material),
+        // with φ at least STRENGTH_BEARING_MIN_FRACTION so a sliver is not held at Y/φ → ∞.
         let scale = if yield_averaging == YieldAveraging::StrengthBearing && phi > 0.0 {
-            1.0 / phi
+            1.0 / phi.max(STRENGTH_BEARING_MIN_FRACTION)
         } else {
             1.0
         };

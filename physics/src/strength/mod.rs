@@ -25,6 +25,7 @@ pub use model::{
     mixed_cell_strength, radial_return, update_deviator, update_deviator_scaled, Deviator,
     MaterialPoint, NoStrength, ReturnMap, ShearModulus, Spin, StepOutcome, Strength, StrengthModel,
     StressLayout, SymTensor, VelocityGradient, VonMises, YieldAveraging,
+    STRENGTH_BEARING_MIN_FRACTION,
 };
 
 use crate::eos::ParamError;

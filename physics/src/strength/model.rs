@@ -856,6 +856,14 @@ pub enum YieldAveraging {
     StrengthBearing,
 }
 
+/// Smallest strength-bearing volume fraction φ the [`YieldAveraging::StrengthBearing`]
+/// renormalisation divides by (dimensionless): a material returns to Y/max(φ, this). A solid
+/// sliver in a gas cell holding Y/φ, unbounded as φ → 0, with the inertia of the sliver tangled
+/// a cell of Case 1a′ at 5 cppr (decision note 0021); from half-full cells down the cell's
+/// deviator bound falls in proportion to φ, as with the all-materials average, and it is
+/// continuous in φ.
+pub const STRENGTH_BEARING_MIN_FRACTION: f64 = 0.5;
+
 /// Volume-fraction-weighted cell deviator Σ_m f_m s_m, Pa, from the materials' volume fractions
 /// `fractions` (dimensionless, f_m = V_m/V) and deviators `stresses` (Pa). Materials without
 /// strength carry s = 0 and so contribute nothing. Pairs beyond the shorter slice are ignored.
