@@ -663,8 +663,9 @@ fn sharpe_cavity_fluid_limit_rz() {
 //   the spread (8.5 %) by weakening 0° as well, so it is not a fix; a one-sided shear traction
 //   at faces onto the strengthless side is unstable.
 // A traction-free condition on the reconstructed interface (the solid's shear projected with
-// the interface normal of the volume fractions) is the likely remedy; the r–z Bessel modes of
-// `hydro_rz_modes` verify the hoop term against exact solutions meanwhile.
+// the interface normal of the volume fractions) is the next thing to try, though the shear
+// traction the staircase misses is largest at 45°, where the response is right; the r–z
+// Bessel modes of `hydro_rz_modes` verify the hoop term against exact solutions meanwhile.
 #[test]
 #[ignore = "fails on the axis: the elastic displacement at 90° is 52–58 % off (mean) while 0° \
             and 45° are within 7 % (see the comment above the test)"]
