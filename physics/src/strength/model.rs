@@ -788,8 +788,8 @@ pub fn update_deviator<M: StrengthModel + ?Sized>(
 /// [`update_deviator`] with the yield stress multiplied by `yield_scale` (dimensionless, ≥ 1)
 /// in the return: in a mixed cell averaged over its strength-bearing materials
 /// ([`YieldAveraging::StrengthBearing`]) a material returns to Y/φ, φ the cell's
-/// strength-bearing volume fraction, so that the cell deviator Σ f s can reach Y. The
-/// reported strength is the model's.
+/// strength-bearing volume fraction (at least [`STRENGTH_BEARING_MIN_FRACTION`]), so that the
+/// cell deviator Σ f s can reach Y. The reported strength is the model's.
 pub fn update_deviator_scaled<M: StrengthModel + ?Sized>(
     model: &M,
     point: &MaterialPoint,
@@ -844,7 +844,7 @@ pub fn update_deviator_scaled<M: StrengthModel + ?Sized>(
 /// proportion to their non-solid volume; [`YieldAveraging::StrengthBearing`] leaves them out.
 /// With per-material deviators the first is what each material's own return to its Y gives
 /// (the cell deviator Σ f s is then bounded by Σ f Y); the second returns each material to
-/// Y/φ instead ([`update_deviator_scaled`]). [`mixed_cell_strength`] gives the averages of a
+/// Y/max(φ, [`STRENGTH_BEARING_MIN_FRACTION`]) instead ([`update_deviator_scaled`]). [`mixed_cell_strength`] gives the averages of a
 /// single cell deviator, for G as well as Y.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
