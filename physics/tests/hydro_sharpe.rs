@@ -662,10 +662,16 @@ fn sharpe_cavity_fluid_limit_rz() {
 //   (17.7 %). Dropping the deviatoric hoop stress of the shared cells in the r-momentum halves
 //   the spread (8.5 %) by weakening 0° as well, so it is not a fix; a one-sided shear traction
 //   at faces onto the strengthless side is unstable.
-// A traction-free condition on the reconstructed interface (the solid's shear projected with
-// the interface normal of the volume fractions) is the next thing to try, though the shear
-// traction the staircase misses is largest at 45°, where the response is right; the r–z
-// Bessel modes of `hydro_rz_modes` verify the hoop term against exact solutions meanwhile.
+// - the solid next to the wall slides towards the pole: tangential displacement (exact 0) at
+//   60° of 4.4e-8 m at 1.1 a (30 % of the radial static value there), 2.6e-8 m at 1.25 a,
+//   8.9e-9 m at 1.5 a; poleward from 45° to 85°, equatorward at 30° (the one-material ball:
+//   below 1e-10 m). The interface's staircase faces carry the gas pressure but no shear, where
+//   a tilted traction-free surface has σ_rz = (σ_nn − σ_tt) n_r n_z: the missing shear's
+//   tangential force vanishes at 45° and points to the nearer of pole and mirror plane, and in
+//   r–z the poleward slip converges on the axis.
+// A shear traction on the reconstructed interface (from the volume fractions' normal) is what
+// it needs; the r–z Bessel modes of `hydro_rz_modes` verify the hoop term against exact
+// solutions meanwhile.
 #[test]
 #[ignore = "fails on the axis: the elastic displacement at 90° is 52–58 % off (mean) while 0° \
             and 45° are within 7 % (see the comment above the test)"]
