@@ -668,7 +668,12 @@ fn sharpe_cavity_fluid_limit_rz() {
 //   below 1e-10 m). The interface's staircase faces carry the gas pressure but no shear, where
 //   a tilted traction-free surface has σ_rz = (σ_nn − σ_tt) n_r n_z: the missing shear's
 //   tangential force vanishes at 45° and points to the nearer of pole and mirror plane, and in
-//   r–z the poleward slip converges on the axis.
+//   r–z the poleward slip converges on the axis. Restoring that shear at the faces between a
+//   cell at least half strength-bearing and one less than half (τ = σ_st − σ_nt (n_s² − n_t²),
+//   the solid cell's stress with the interface shear removed, normal from Youngs' stencil)
+//   is unstable when both cells take it (the gas cell's inertia is too small) and, applied to
+//   the solid cell alone, worse everywhere (mean 28 % at 0°, 68 % at 45°, 85 % at 90°; peak
+//   √(3J2) 771 MPa).
 // A shear traction on the reconstructed interface (from the volume fractions' normal) is what
 // it needs; the r–z Bessel modes of `hydro_rz_modes` verify the hoop term against exact
 // solutions meanwhile.
