@@ -844,8 +844,8 @@ pub fn update_deviator_scaled<M: StrengthModel + ?Sized>(
 /// proportion to their non-solid volume; [`YieldAveraging::StrengthBearing`] leaves them out.
 /// With per-material deviators the first is what each material's own return to its Y gives
 /// (the cell deviator Σ f s is then bounded by Σ f Y); the second returns each material to
-/// Y/max(φ, [`STRENGTH_BEARING_MIN_FRACTION`]) instead ([`update_deviator_scaled`]). [`mixed_cell_strength`] gives the averages of a
-/// single cell deviator, for G as well as Y.
+/// Y/max(φ, [`STRENGTH_BEARING_MIN_FRACTION`]) instead ([`update_deviator_scaled`]).
+/// [`mixed_cell_strength`] gives the averages of a single cell deviator, for G as well as Y.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum YieldAveraging {
